@@ -52,16 +52,20 @@ const char* Controller::set_map(const nav::OccupancyGrid& map) {
   const char* err = planner_.configure(nav::nav_config_from_params(params_));
   if (err != nullptr) return err;
   nav_config_changes_ = params_.change_count();
-  return planner_.set_map(map);
+  err = planner_.set_map(map);
+  if (err == nullptr) map_log_.set_map(map);
+  return err;
 }
 
 void Controller::set_goal(const nav::Pose2& pregrasp_base_pose) {
   planner_.set_goal(pregrasp_base_pose);
+  map_log_.set_goal(pregrasp_base_pose);
 }
 
 bool Controller::describe_log(core::LogRecordWriter& w) const {
   return w.write_format(cycle_format()) && w.write_format(param_change_format()) &&
          w.write_format(event_format()) && w.write_format(mode_format()) &&
+         w.write_format(map_info_format()) && w.write_format(map_run_format()) &&
          w.write_param_snapshot(params_);
 }
 
@@ -230,9 +234,14 @@ void Controller::run_log(const CycleInput& in, CycleOutput& out, core::LogRecord
   for (const Notification n : out.notifications) log_event(log, exec_.frame(), n, fault_flags_);
   if (!params_.get_bool(ParamId::kLogEnabled)) return;
   const auto divider = static_cast<std::uint64_t>(params_.get_int(ParamId::kLogCycleDivider));
-  if (exec_.frame() % divider != 0) return;
-  fill_telemetry(out);  // the cycle record reads this frame's telemetry
-  log_cycle(log, exec_.frame(), in, out);
+  if (exec_.frame() % divider == 0) {
+    fill_telemetry(out);  // the cycle record reads this frame's telemetry
+    log_cycle(log, exec_.frame(), in, out);
+  }
+  // The log task runs last (table order), so the map takes only the room the frame's other
+  // records left and never crowds one out.
+  static_assert(kTaskLog + 1 == kTaskCount, "the log task must be the last in the table");
+  map_log_.write(log, exec_.frame(), kMaxLogBytes - log.size());
 }
 
 }  // namespace harmoni::app

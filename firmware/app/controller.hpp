@@ -28,7 +28,8 @@ class Controller {
   void step(const CycleInput& in, CycleOutput& out);
 
   // Init time, before the first step: the room's map and the pre-grasp base pose the global
-  // plan leads to. Each returns nullptr or a sentence saying what was refused.
+  // plan leads to. set_map returns nullptr or a sentence saying what was refused. Either one
+  // (re)starts writing the map and goal into the log (map_info, map_run) over the next frames.
   const char* set_map(const nav::OccupancyGrid& map);
   void set_goal(const nav::Pose2& pregrasp_base_pose);
 
@@ -41,7 +42,9 @@ class Controller {
   std::uint64_t frame() const { return exec_.frame(); }
   modes::Mode mode() const { return modes_.mode(); }
   const base::BaseStatus& base_status() const { return base_.status(); }
+  const base::DecodeCounters& base_rx_counters() const { return base_.rx_counters(); }
   const nav::NavPlanner& planner() const { return planner_; }
+  const MapLog& map_log() const { return map_log_; }
 
  private:
   enum Task : std::size_t {
@@ -103,6 +106,7 @@ class Controller {
 
   base::BaseSupervisor base_;
   nav::NavPlanner planner_;
+  MapLog map_log_;  // the map and goal as given, written into the log after set_map/set_goal
   std::uint32_t nav_config_changes_ = ~0u;
   std::uint32_t base_config_changes_ = ~0u;  // param change count the base config was built at
   BasePose pose_{};

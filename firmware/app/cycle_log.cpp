@@ -1,5 +1,7 @@
 #include "firmware/app/cycle_log.hpp"
 
+#include <limits>
+
 namespace harmoni::app {
 namespace {
 
@@ -65,12 +67,53 @@ constexpr FieldDesc kModeFields[] = {
 };
 constexpr core::LogFormat kModeFormat{kLogMode, "mode_change", kModeFields, 3};
 
+constexpr FieldDesc kMapInfoFields[] = {
+    {"width", "cells", FieldType::U32},  {"height", "cells", FieldType::U32},
+    {"resolution", "m", FieldType::F64}, {"origin_x", "m", FieldType::F64},
+    {"origin_y", "m", FieldType::F64},   {"goal_x", "m", FieldType::F64},
+    {"goal_y", "m", FieldType::F64},     {"goal_yaw", "rad", FieldType::F64},
+};
+constexpr core::LogFormat kMapInfoFormat{kLogMapInfo, "map_info", kMapInfoFields,
+                                         sizeof(kMapInfoFields) / sizeof(kMapInfoFields[0])};
+
+constexpr FieldDesc kMapRunFields[] = {
+    {"cy", "cell", FieldType::U32},
+    {"cx0", "cell", FieldType::U32},
+    {"length", "cells", FieldType::U32},
+    {"value", "", FieldType::U8},
+};
+constexpr core::LogFormat kMapRunFormat{kLogMapRun, "map_run", kMapRunFields,
+                                        sizeof(kMapRunFields) / sizeof(kMapRunFields[0])};
+
+// A data record's size from its fields, so the record sizes in the header cannot drift.
+constexpr std::size_t field_bytes(FieldType t) {
+  switch (t) {
+    case FieldType::U8:
+      return 1;
+    case FieldType::U64:
+    case FieldType::F64:
+      return 8;
+    default:
+      return 4;
+  }
+}
+template <std::size_t N>
+constexpr std::size_t data_record_bytes(const FieldDesc (&fields)[N]) {
+  std::size_t n = core::kRecordHeaderSize + 8;  // the frame number
+  for (const FieldDesc& f : fields) n += field_bytes(f.type);
+  return n;
+}
+static_assert(data_record_bytes(kMapInfoFields) == kMapInfoRecordBytes, "map_info size drifted");
+static_assert(data_record_bytes(kMapRunFields) == kMapRunRecordBytes, "map_run size drifted");
+
 }  // namespace
 
 const core::LogFormat& cycle_format() { return kCycleFormat; }
 const core::LogFormat& param_change_format() { return kParamChangeFormat; }
 const core::LogFormat& event_format() { return kEventFormat; }
 const core::LogFormat& mode_format() { return kModeFormat; }
+const core::LogFormat& map_info_format() { return kMapInfoFormat; }
+const core::LogFormat& map_run_format() { return kMapRunFormat; }
 
 void log_cycle(core::LogRecordWriter& log, std::uint64_t frame, const CycleInput& in,
                const CycleOutput& out) {
@@ -126,6 +169,81 @@ void log_mode_change(core::LogRecordWriter& log, std::uint64_t frame, std::uint8
   log.u8(to);
   log.u8(reason);
   log.end();
+}
+
+void log_map_info(core::LogRecordWriter& log, std::uint64_t frame, const nav::GridGeometry& g,
+                  bool has_goal, const nav::Pose2& goal) {
+  constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+  log.begin_data(kMapInfoFormat, frame);
+  log.u32(static_cast<std::uint32_t>(g.width));
+  log.u32(static_cast<std::uint32_t>(g.height));
+  log.f64(g.resolution_m);
+  log.f64(g.origin_x_m);
+  log.f64(g.origin_y_m);
+  log.f64(has_goal ? goal.x_m : kNone);
+  log.f64(has_goal ? goal.y_m : kNone);
+  log.f64(has_goal ? goal.yaw_rad : kNone);
+  log.end();
+}
+
+void log_map_run(core::LogRecordWriter& log, std::uint64_t frame, int cy, int cx0, int length,
+                 std::uint8_t value) {
+  log.begin_data(kMapRunFormat, frame);
+  log.u32(static_cast<std::uint32_t>(cy));
+  log.u32(static_cast<std::uint32_t>(cx0));
+  log.u32(static_cast<std::uint32_t>(length));
+  log.u8(value);
+  log.end();
+}
+
+void MapLog::set_map(const nav::OccupancyGrid& map) {
+  map_ = map;
+  has_map_ = map.geometry.width > 0 && map.geometry.height > 0;
+  restart();
+}
+
+void MapLog::set_goal(const nav::Pose2& goal) {
+  goal_ = goal;
+  has_goal_ = true;
+  restart();
+}
+
+void MapLog::restart() {
+  pending_ = has_map_;
+  info_written_ = false;
+  cx_ = 0;
+  cy_ = 0;
+}
+
+void MapLog::write(core::LogRecordWriter& log, std::uint64_t frame, std::size_t room_bytes) {
+  if (!pending_) return;
+  const nav::GridGeometry& g = map_.geometry;
+  if (!info_written_) {
+    if (room_bytes < kMapInfoRecordBytes) return;
+    log_map_info(log, frame, g, has_goal_, goal_);
+    room_bytes -= kMapInfoRecordBytes;
+    info_written_ = true;
+  }
+  int runs = 0;
+  int cells = 0;
+  while (cy_ < g.height && runs < kMapRunsPerFrame && cells < kMapCellsPerFrame) {
+    const std::uint8_t v = map_.at(cx_, cy_);
+    int end = cx_ + 1;
+    while (end < g.width && map_.at(end, cy_) == v) ++end;
+    if (v != nav::kOccFree) {
+      if (room_bytes < kMapRunRecordBytes) return;  // this run leads the next frame
+      log_map_run(log, frame, cy_, cx_, end - cx_, v);
+      room_bytes -= kMapRunRecordBytes;
+      ++runs;
+    }
+    cells += end - cx_;
+    cx_ = end;
+    if (cx_ == g.width) {
+      cx_ = 0;
+      ++cy_;
+    }
+  }
+  if (cy_ == g.height) pending_ = false;
 }
 
 }  // namespace harmoni::app

@@ -18,10 +18,8 @@
 #include <vector>
 
 #include "firmware/app/controller.hpp"
-#include "hal/posix/host_link.hpp"
-#include "hal/posix/host_link_key.hpp"
+#include "hal/posix/link_setup.hpp"
 #include "hal/posix/log_writer.hpp"
-#include "hal/posix/param_file.hpp"
 #include "hal/posix/rt_runner.hpp"
 #include "hal/replay/replay_runner.hpp"
 #include "hal/replay/synthetic_input.hpp"
@@ -102,36 +100,6 @@ int replay(const std::string& trace_path, const std::string& log_path) {
   return 0;
 }
 
-// Applies a loaded parameter file before the loop, through the firmware's own commit path:
-// every value is checked first; then the values that differ from the defaults go in as commits
-// of init frames (non-live ones first, in the very first frame, when nothing can have moved yet).
-std::string apply_param_file(const harmoni::hal::ParamFileLoad& pl, harmoni::app::Controller& ctl,
-                             harmoni::app::CycleInput& in, harmoni::app::CycleOutput& out) {
-  char why[256];
-  std::vector<harmoni::core::ParamAssignment> changes;
-  for (int live = 0; live < 2; ++live) {
-    for (const auto& a : pl.values) {
-      const auto r = harmoni::core::ParamStore::check(a, false);
-      if (!r.ok()) return harmoni::core::format_param_result(r, why, sizeof why);
-      const harmoni::core::ParamDef* d = harmoni::core::find_param(a.id);
-      if (d->live == (live == 1) && a.value.value != d->def) changes.push_back(a);
-    }
-  }
-  std::size_t i = 0;
-  std::uint32_t commit = 0xF0000000u;
-  while (i < changes.size()) {
-    in = harmoni::app::CycleInput{};
-    in.params.commit_id = ++commit;
-    for (; i < changes.size() && !in.params.items.full(); ++i)
-      in.params.items.push_back(changes[i]);
-    ctl.step(in, out);
-    if (!out.param_ack.result.ok()) {
-      return harmoni::core::format_param_result(out.param_ack.result, why, sizeof why);
-    }
-  }
-  return {};
-}
-
 int synthetic(double seconds, const SyntheticOptions& opt) {
   RtConfig cfg;
   auto ctl = std::make_unique<harmoni::app::Controller>();
@@ -141,70 +109,41 @@ int synthetic(double seconds, const SyntheticOptions& opt) {
   harmoni::hal::MonotonicClock clock;
   ctl->executive().set_timing_hook(&clock);
 
-  harmoni::hal::LinkKey key;
-  if (!opt.key_path.empty()) {
-    const std::string err = key.load(opt.key_path);
-    if (!err.empty()) {
-      std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
-      return 2;
+  const harmoni::hal::LinkSay say = [](const char* kind, const std::string& line) {
+    if (std::string(kind) == "warning") {
+      std::fprintf(stderr, "harmoni-fw: warning: %s\n", line.c_str());
+    } else {
+      std::printf("%s\n", line.c_str());
+      std::fflush(stdout);
     }
+  };
+  harmoni::hal::TargetLink link;
+  std::string err = link.load({opt.link, opt.key_path, opt.params_path, opt.log_path}, say);
+  if (!err.empty()) {
+    std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
+    return 2;
   }
-  harmoni::hal::ParamFileLoad pl;
-  if (!opt.params_path.empty()) {
-    pl = harmoni::hal::load_param_file(opt.params_path);
-    for (const auto& n : pl.notes) std::fprintf(stderr, "harmoni-fw: warning: %s\n", n.c_str());
-    if (!pl.error.empty()) std::fprintf(stderr, "harmoni-fw: warning: %s\n", pl.error.c_str());
-    if (!pl.found) {
-      std::fprintf(stderr, "harmoni-fw: no parameter file '%s' yet; starting from the defaults\n",
-                   opt.params_path.c_str());
-    }
-    if (pl.loaded) {
-      const std::string why = apply_param_file(pl, *ctl, *in, *out);
-      if (!why.empty()) {
-        std::fprintf(stderr, "harmoni-fw: the firmware refused parameter file '%s': %s\n",
-                     opt.params_path.c_str(), why.c_str());
-        return 1;
-      }
-      std::printf("parameters loaded from %s (copy %c, seq %u)\n", opt.params_path.c_str(), pl.copy,
-                  pl.seq);
-    }
+  err = link.apply_params(*ctl, *in, *out, nullptr, say);
+  if (!err.empty()) {
+    std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
+    return 1;
   }
 
   harmoni::hal::LogFileWriter log;
   if (!opt.log_path.empty()) {
-    const std::string err = log.open(opt.log_path, *ctl, harmoni::hal::build_id());
+    err = log.open(opt.log_path, *ctl, harmoni::hal::build_id());
     if (!err.empty()) {
       std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
       return 1;
     }
     log.start_thread();
   }
-
-  std::unique_ptr<harmoni::hal::HostLinkServer> link;
-  if (!opt.link.empty()) {
-    harmoni::hal::HostLinkConfig lc;
-    std::string err;
-    if (!harmoni::hal::link::parse_endpoint(opt.link, lc.addr, lc.port, err)) {
-      std::fprintf(stderr, "harmoni-fw: --link: %s\n", err.c_str());
-      return 2;
-    }
-    lc.key = key.valid() ? &key : nullptr;
-    lc.log_path = opt.log_path;
-    lc.param_path = opt.params_path;
-    lc.param_writer.resume(pl);
-    lc.build_id = harmoni::hal::build_id();
-    const std::string addr = lc.addr;
-    link = std::make_unique<harmoni::hal::HostLinkServer>();
-    err = link->open(std::move(lc), *ctl);
-    if (!err.empty()) {
-      std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
-      return 1;
-    }
-    std::printf("host link on %s:%u%s\n", addr.c_str(), static_cast<unsigned>(link->port()),
-                key.valid() ? "" : " (no --key: read-only)");
-    std::fflush(stdout);
-    link->start_thread();
+  err = link.open(*ctl, say);
+  if (!err.empty()) {
+    std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
+    return 1;
   }
+  harmoni::hal::HostLinkServer* server = link.server();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
@@ -221,22 +160,14 @@ int synthetic(double seconds, const SyntheticOptions& opt) {
     }
     prev_ns = now;
     gen.next(*in);
-    if (link) link->frame_input(*in);
+    if (server) server->frame_input(*in);
     ctl->step(*in, *out);
     log.push(*out);
-    if (link) link->frame_output(*out, *ctl, log.dropped_frames(), late_wakeups);
+    if (server) server->frame_output(*out, *ctl, {log.dropped_frames(), late_wakeups, nullptr});
     return true;
   });
-  const std::string err = log.close();
-  if (link) {
-    link->set_log_complete();
-    const auto until = std::chrono::steady_clock::now() +
-                       std::chrono::milliseconds(static_cast<std::int64_t>(opt.linger_s * 1e3));
-    while (g_stop == 0 && std::chrono::steady_clock::now() < until) {
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    link->stop_thread();
-  }
+  const std::string close_err = log.close();
+  link.finish(opt.linger_s, [] { return g_stop != 0; });
   print_latency(st);
   const auto& ex = ctl->executive();
   for (std::size_t i = 0; i < ex.task_count(); ++i) {
@@ -246,14 +177,9 @@ int synthetic(double seconds, const SyntheticOptions& opt) {
   }
   std::printf("faults 0x%08x  log dropped frames %" PRIu64 "  late wake-ups %" PRIu64 "\n",
               out->telemetry.fault_flags, log.dropped_frames(), late_wakeups);
-  if (link) {
-    const auto c = link->counters();
-    std::printf("host link: requests %" PRIu64 "  bad frames %" PRIu64 "  auth refused %" PRIu64
-                "  replays refused %" PRIu64 "  commands %" PRIu64 "\n",
-                c.requests, c.bad_frames, c.auth_refused, c.replays_refused, c.commands_accepted);
-  }
-  if (!err.empty()) {
-    std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
+  if (server) std::printf("%s\n", link.counters_line().c_str());
+  if (!close_err.empty()) {
+    std::fprintf(stderr, "harmoni-fw: %s\n", close_err.c_str());
     return 1;
   }
   return 0;

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "firmware/core/crc32.hpp"
+#include "firmware/modes/mode_machine.hpp"
 
 namespace harmoni::hal {
 namespace {
@@ -163,7 +164,7 @@ void HostLinkServer::frame_input(app::CycleInput& in) {
 }
 
 void HostLinkServer::frame_output(const app::CycleOutput& out, const app::Controller& ctl,
-                                  std::uint64_t log_dropped_frames, std::uint64_t late_wakeups) {
+                                  const LoopStats& loop) {
   Impl& m = *impl_;
   m.notifications += out.notifications.size();
   if (m.placed) {
@@ -184,8 +185,22 @@ void HostLinkServer::frame_output(const app::CycleOutput& out, const app::Contro
   s.notifications = m.notifications;
   s.param_changes = out.telemetry.param_changes;
   s.log_records_dropped = out.telemetry.log_records_dropped;
-  s.log_dropped_frames = log_dropped_frames;
-  s.late_wakeups = late_wakeups;
+  s.log_dropped_frames = loop.log_dropped_frames;
+  s.late_wakeups = loop.late_wakeups;
+  const base::BaseStatus& bs = ctl.base_status();
+  s.base_state = static_cast<std::uint8_t>(bs.state);
+  s.base_stop_reasons = bs.stop_reasons;
+  s.base_commands_sent = bs.commands_sent;
+  s.base_frames_since_feedback = bs.frames_since_motion;
+  s.base_standby_recoveries = bs.standby_recoveries;
+  s.can_tx_dropped = bs.tx_dropped;
+  const base::DecodeCounters& rc = ctl.base_rx_counters();
+  s.can_rx_accepted = rc.accepted_only;
+  for (std::uint32_t n : rc.per_frame) s.can_rx_accepted += n;
+  s.can_rx_unknown_id = rc.unknown_id;
+  s.can_rx_wrong_dlc = rc.wrong_dlc;
+  s.has_bus = loop.bus != nullptr;
+  if (loop.bus != nullptr) s.bus = *loop.bus;
   const auto& ex = ctl.executive();
   s.task_count = ex.task_count();
   for (std::size_t i = 0; i < s.task_count; ++i) s.tasks[i] = ex.stats(i);
@@ -259,7 +274,8 @@ void HostLinkServer::Impl::send(const sockaddr_in& peer, const link::FrameHeader
   h.type = type | link::kResponseBit;
   h.flags = 0;
   std::uint8_t out[link::kMaxFrame];
-  const std::size_t n = link::encode_frame(h, payload, len, nullptr, out, sizeof out);
+  // With a key, every answer is signed, so the host can tell the target's answers from forged ones.
+  const std::size_t n = link::encode_frame(h, payload, len, cfg.key, out, sizeof out);
   if (n == 0) return;
   (void)::sendto(fd, out, n, MSG_DONTWAIT, reinterpret_cast<const sockaddr*>(&peer), sizeof peer);
 }
@@ -392,25 +408,31 @@ void HostLinkServer::Impl::on_hello(const link::FrameView& f, const sockaddr_in&
 }
 
 void HostLinkServer::Impl::on_status(const link::FrameView& f, const sockaddr_in& peer) {
-  std::uint8_t p[link::kMaxPayload];
-  core::ByteWriter w(p, sizeof p);
-  std::uint8_t count = 0;
-  w.u8(0);  // patched below
+  // The request may carry u16 start (the first entry wanted; none means 0): the list is longer
+  // than one frame, so it comes in pages, like the parameter list.
+  core::ByteReader r(f.payload, f.payload_len);
+  const std::size_t start = f.payload_len >= 2 ? r.u16() : 0;
+  struct Entry {
+    std::string name;
+    link::StatusKind kind;
+    std::uint64_t u;
+    double d;
+    std::string text;
+  };
+  std::vector<Entry> all;
   auto u64 = [&](const std::string& name, std::uint64_t v) {
-    w.str(name.c_str());
-    w.u8(static_cast<std::uint8_t>(link::StatusKind::kU64));
-    w.u64(v);
-    ++count;
+    all.push_back({name, link::StatusKind::kU64, v, 0.0, {}});
   };
   auto f64 = [&](const std::string& name, double v) {
-    w.str(name.c_str());
-    w.u8(static_cast<std::uint8_t>(link::StatusKind::kF64));
-    w.f64(v);
-    ++count;
+    all.push_back({name, link::StatusKind::kF64, 0, v, {}});
+  };
+  auto text = [&](const std::string& name, const char* v) {
+    all.push_back({name, link::StatusKind::kText, 0, 0.0, v});
   };
   const LinkSnapshot& s = latest;
   u64("frame", s.frame);
   u64("mode", s.mode);
+  text("mode.name", modes::mode_name(static_cast<modes::Mode>(s.mode)));
   u64("fault_flags", s.fault_flags);
   u64("notifications", s.notifications);
   u64("param_changes", s.param_changes);
@@ -424,14 +446,59 @@ void HostLinkServer::Impl::on_status(const link::FrameView& f, const sockaddr_in
     f64(t + ".max_us", static_cast<double>(s.tasks[i].max_ns) / 1e3);
     u64(t + ".overruns", s.tasks[i].overruns);
   }
+  text("base.state", base::base_state_name(static_cast<base::BaseState>(s.base_state)));
+  u64("base.stop_reasons", s.base_stop_reasons);
+  u64("base.commands_sent", s.base_commands_sent);
+  u64("base.frames_since_feedback", s.base_frames_since_feedback);
+  u64("base.standby_recoveries", s.base_standby_recoveries);
+  u64("can.rx_accepted", s.can_rx_accepted);
+  u64("can.rx_unknown_id", s.can_rx_unknown_id);
+  u64("can.rx_wrong_dlc", s.can_rx_wrong_dlc);
+  u64("can.tx_dropped", s.can_tx_dropped);
+  if (s.has_bus) {
+    for (std::size_t i = 0; i < kCanStatFieldCount; ++i) {
+      u64(std::string("can.bus.") + kCanStatFields[i].name, s.bus.*kCanStatFields[i].member);
+    }
+  }
   u64("link.requests", counters.requests);
   u64("link.bad_frames", counters.bad_frames);
   u64("link.auth_refused", counters.auth_refused);
   u64("link.replays_refused", counters.replays_refused);
   u64("link.commands_accepted", counters.commands_accepted);
-  p[0] = count;
-  if (!w.ok()) {
-    send_error(peer, f.h, ErrorCode::kBadRequest, "status does not fit in one frame");
+  if (!r.ok() || start > all.size()) {
+    send_error(peer, f.h, ErrorCode::kBadRequest,
+               "status: start " + std::to_string(start) + " is past the " +
+                   std::to_string(all.size()) + " entries");
+    return;
+  }
+  // u16 total u16 start u8 n, n x (str name, u8 kind, value)
+  std::uint8_t p[link::kMaxPayload];
+  core::ByteWriter w(p, sizeof p);
+  w.u16(static_cast<std::uint16_t>(all.size()));
+  w.u16(static_cast<std::uint16_t>(start));
+  w.u8(0);  // patched below
+  std::size_t n = 0;
+  std::size_t used = w.size();
+  for (std::size_t i = start; i < all.size() && n < 255; ++i) {
+    const Entry& e = all[i];
+    const std::size_t need =
+        1 + e.name.size() + 1 + (e.kind == link::StatusKind::kText ? 1 + e.text.size() : 8);
+    if (used + need > sizeof p) break;
+    w.str(e.name.c_str());
+    w.u8(static_cast<std::uint8_t>(e.kind));
+    if (e.kind == link::StatusKind::kU64) {
+      w.u64(e.u);
+    } else if (e.kind == link::StatusKind::kF64) {
+      w.f64(e.d);
+    } else {
+      w.str(e.text.c_str());
+    }
+    used = w.size();
+    ++n;
+  }
+  p[4] = static_cast<std::uint8_t>(n);
+  if (!w.ok() || (n == 0 && start < all.size())) {
+    send_error(peer, f.h, ErrorCode::kBadRequest, "status entry does not fit in one frame");
     return;
   }
   send(peer, f.h, f.h.type, p, w.size());

@@ -21,6 +21,7 @@
 #include "hal/posix/host_link_key.hpp"
 #include "hal/posix/host_link_protocol.hpp"
 #include "hal/posix/param_file.hpp"
+#include "hal/socketcan/socketcan_bus.hpp"
 
 namespace harmoni::hal {
 
@@ -47,7 +48,26 @@ struct LinkSnapshot {
   std::size_t task_count = 0;
   core::TaskStats tasks[core::kMaxTasks]{};
   std::uint64_t total_overruns = 0;
+  // The base: the supervisor's state and the firmware's CAN counters.
+  std::uint8_t base_state = 0;
+  std::uint32_t base_stop_reasons = 0;
+  std::uint32_t base_commands_sent = 0;
+  std::uint32_t base_frames_since_feedback = 0;
+  std::uint32_t base_standby_recoveries = 0;
+  std::uint32_t can_tx_dropped = 0;
+  std::uint64_t can_rx_accepted = 0;
+  std::uint32_t can_rx_unknown_id = 0;
+  std::uint32_t can_rx_wrong_dlc = 0;
+  bool has_bus = false;  // the HAL drives a SocketCAN interface
+  CanStats bus;
   double values[core::kParamCount]{};
+};
+
+// What only the HAL's loop knows, handed over with every frame's output.
+struct LoopStats {
+  std::uint64_t log_dropped_frames = 0;
+  std::uint64_t late_wakeups = 0;  // wake-ups more than two periods after the previous one
+  const CanStats* bus = nullptr;   // the SocketCAN driver's counters, if there is one
 };
 
 struct LinkCounters {
@@ -77,8 +97,7 @@ class HostLinkServer {
   // carries none yet).
   void frame_input(app::CycleInput& in);
   // Forwards the answer to a placed command and, every kSnapshotDivider frames, the status.
-  void frame_output(const app::CycleOutput& out, const app::Controller& ctl,
-                    std::uint64_t log_dropped_frames, std::uint64_t late_wakeups);
+  void frame_output(const app::CycleOutput& out, const app::Controller& ctl, const LoopStats& loop);
 
   // --- non-real-time side ---
   // Waits up to timeout_ms for datagrams, answers them, forwards acknowledgements.

@@ -107,8 +107,21 @@ std::string HostLinkClient::exchange(const std::vector<std::uint8_t>& frame, std
     reply.h = f.h;
     reply.payload.assign(f.payload, f.payload + f.payload_len);
     reply.is_error = link::decode_error(f, reply.code, reply.message);
+    reply.has_mac = f.mac != nullptr;
+    reply.signed_ok = key_ != nullptr && f.mac != nullptr && link::verify_frame(f, *key_);
     return {};
   }
+}
+
+std::string HostLinkClient::check_signed(const LinkReply& reply) const {
+  // Error answers only refuse; they are shown whatever their MAC says.
+  if (key_ == nullptr || reply.is_error || reply.signed_ok) return {};
+  if (!reply.has_mac) {
+    return "the answer from " + endpoint_ +
+           " is not signed: the target runs without --key (or the answer is forged)";
+  }
+  return "authentication failed: the answer from " + endpoint_ +
+         " is signed with another key than --key's (or it is forged)";
 }
 
 std::string HostLinkClient::send_raw(const std::vector<std::uint8_t>& frame, std::uint64_t seq,
@@ -143,7 +156,7 @@ std::string HostLinkClient::request(link::MsgType type, const std::vector<std::u
         --attempt;
         continue;
       }
-      return {};
+      return check_signed(reply);
     }
   }
   char b[64];
@@ -178,37 +191,51 @@ std::string HostLinkClient::hello(HelloInfo& out) {
   out.build_id = rd.u32();
   out.has_key = rd.u8() != 0;
   if (!rd.ok()) return "malformed hello answer from " + endpoint_;
+  // A target without a key answers unsigned (and will refuse commands, saying so).
+  if (out.has_key) {
+    const std::string why = check_signed(r);
+    if (!why.empty()) return why;
+  }
   session_ = out.session;
   seq_ = 0;  // sequence numbers count per session
   return {};
 }
 
 std::string HostLinkClient::status(std::vector<StatusEntry>& out) {
-  LinkReply r;
-  std::string e = request(MsgType::kStatus, {}, r);
-  if (!e.empty()) return e;
-  if (r.is_error) return r.message;
-  core::ByteReader rd(r.payload.data(), r.payload.size());
-  const std::size_t n = rd.u8();
   out.clear();
-  for (std::size_t i = 0; i < n && rd.ok(); ++i) {
-    StatusEntry s;
-    char name[256];
-    rd.str(name, sizeof name);
-    s.name = name;
-    s.kind = static_cast<link::StatusKind>(rd.u8());
-    if (s.kind == link::StatusKind::kU64) {
-      s.u = rd.u64();
-    } else if (s.kind == link::StatusKind::kF64) {
-      s.f = rd.f64();
-    } else {
-      char t[256];
-      rd.str(t, sizeof t);
-      s.text = t;
+  std::size_t total = 1;
+  while (out.size() < total) {
+    LinkReply r;
+    std::string e =
+        request(MsgType::kStatus, Pack().u16(static_cast<std::uint16_t>(out.size())).bytes, r);
+    if (!e.empty()) return e;
+    if (r.is_error) return r.message;
+    core::ByteReader rd(r.payload.data(), r.payload.size());
+    total = rd.u16();
+    const std::size_t start = rd.u16();
+    const std::size_t n = rd.u8();
+    if (!rd.ok() || start != out.size() || (n == 0 && out.size() < total)) {
+      return "malformed status answer from " + endpoint_;
     }
-    out.push_back(s);
+    for (std::size_t i = 0; i < n && rd.ok(); ++i) {
+      StatusEntry s;
+      char name[256];
+      rd.str(name, sizeof name);
+      s.name = name;
+      s.kind = static_cast<link::StatusKind>(rd.u8());
+      if (s.kind == link::StatusKind::kU64) {
+        s.u = rd.u64();
+      } else if (s.kind == link::StatusKind::kF64) {
+        s.f = rd.f64();
+      } else {
+        char t[256];
+        rd.str(t, sizeof t);
+        s.text = t;
+      }
+      out.push_back(s);
+    }
+    if (!rd.ok()) return "malformed status answer from " + endpoint_;
   }
-  if (!rd.ok()) return "malformed status answer from " + endpoint_;
   return {};
 }
 

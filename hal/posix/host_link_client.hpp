@@ -17,7 +17,9 @@ struct LinkReply {
   std::vector<std::uint8_t> payload;
   bool is_error = false;
   link::ErrorCode code = link::ErrorCode::kBadFrame;
-  std::string message;  // the target's reason, when is_error
+  std::string message;     // the target's reason, when is_error
+  bool signed_ok = false;  // carries a MAC that verifies with the client's key
+  bool has_mac = false;
 };
 
 struct HelloInfo {
@@ -88,6 +90,8 @@ class HostLinkClient {
  private:
   std::string exchange(const std::vector<std::uint8_t>& frame, std::uint64_t seq, LinkReply& reply);
   std::string build(link::MsgType type, const std::vector<std::uint8_t>& payload);
+  // With a key, an answer (other than an error) must carry a MAC that verifies: "" or why not.
+  std::string check_signed(const LinkReply& reply) const;
 
   int fd_ = -1;
   std::string endpoint_;

@@ -9,12 +9,15 @@
 // changes anything (type >= kFirstCommand) must carry a MAC, a session nonce the server issued
 // in answer to a hello, and a sequence number above the last one it accepted in that session;
 // anything else is refused with an Error frame saying why. A response echoes the request's
-// type | 0x80, session and seq.
+// type | 0x80, session and seq; when the target has a key, every answer carries a MAC too, and
+// a client holding the key accepts no unsigned or badly signed answer (error frames excepted:
+// they change nothing and are shown as they are).
 //
 // Payloads (request -> answer):
 //   hello       -                      -> u64 session_nonce u32 param_table_hash u32 build_id
 //                                         u8 has_key
-//   status      -                      -> u8 n, n x (str name, u8 kind, u64 | f64 | str value)
+//   status      [u16 start]            -> u16 total u16 start u8 n,
+//                                         n x (str name, u8 kind, u64 | f64 | str value)
 //   param list  u16 start              -> u32 table_hash u16 total u16 start u16 n,
 //                                         n x (u16 id, f64 value)
 //   param get   u16 id                 -> u16 id f64 value
@@ -38,7 +41,7 @@
 namespace harmoni::hal::link {
 
 inline constexpr std::uint16_t kMagic = 0x4C48;
-inline constexpr std::uint8_t kVersion = 1;
+inline constexpr std::uint8_t kVersion = 2;  // 2: paged status, signed answers
 inline constexpr std::uint8_t kFlagAuth = 0x01;
 inline constexpr std::size_t kHeaderSize = 2 + 1 + 1 + 1 + 8 + 8 + 2;
 inline constexpr std::size_t kMaxPayload = 1400;

@@ -7,7 +7,7 @@
 #include <iterator>
 #include <set>
 
-#include "hal/sim/toml_lite.hpp"
+#include "hal/common/toml_lite.hpp"
 
 namespace harmoni::hal {
 namespace {

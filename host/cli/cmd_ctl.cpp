@@ -12,11 +12,13 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "firmware/core/params.hpp"
+#include "hal/common/toml_lite.hpp"
 #include "hal/posix/host_link_client.hpp"
 #include "hal/posix/host_link_key.hpp"
 #include "host/cli/commands.hpp"
@@ -145,48 +147,30 @@ struct TomlEntry {
   int line = 0;
 };
 
-std::string trim(const std::string& s) {
-  std::size_t b = 0;
-  std::size_t e = s.size();
-  while (b < e && (s[b] == ' ' || s[b] == '\t' || s[b] == '\r')) ++b;
-  while (e > b && (s[e - 1] == ' ' || s[e - 1] == '\t' || s[e - 1] == '\r')) --e;
-  return s.substr(b, e - b);
-}
-
-// A small TOML subset: `name = value` lines, [section] headers prefixing dotted names, # comments.
+// A parameter file: `name = value` lines, [section] headers prefixing dotted names, # comments
+// (read by the project's one TOML reader, hal/common/toml_lite).
 std::string parse_toml(const std::string& path, std::vector<TomlEntry>& out) {
   std::ifstream f(path);
   if (!f) return "cannot read '" + path + "': " + std::strerror(errno);
-  std::string line;
-  std::string section;
-  std::map<std::string, int> seen;
-  for (int no = 1; std::getline(f, line); ++no) {
-    const std::string at = path + ":" + std::to_string(no) + ": ";
-    const std::size_t hash = line.find('#');
-    const std::string t = trim(hash == std::string::npos ? line : line.substr(0, hash));
-    if (t.empty()) continue;
-    if (t.front() == '[') {
-      if (t.back() != ']' || t.size() < 3) return at + "a section header is written [name]";
-      section = trim(t.substr(1, t.size() - 2));
-      continue;
+  const std::string text{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+  hal::TomlDoc doc;
+  const std::string e = doc.parse(text);
+  if (!e.empty()) return path + ":" + e;
+  for (const std::string& name : doc.keys()) {
+    const hal::TomlValue& v = *doc.find(name);
+    const std::string at = path + ":" + std::to_string(v.line) + ": ";
+    TomlEntry t;
+    t.line = v.line;
+    t.def = core::find_param(name.c_str());
+    if (t.def == nullptr) return at + unknown_param(name);
+    if (v.kind == hal::TomlValue::Kind::Bool) {
+      t.value = {core::ParamType::Bool, v.boolean ? 1.0 : 0.0};
+    } else if (v.kind == hal::TomlValue::Kind::Number) {
+      t.value = {v.integer ? core::ParamType::Int : core::ParamType::Float, v.num};
+    } else {
+      return at + name + " needs a number, true or false";
     }
-    const std::size_t eq = t.find('=');
-    if (eq == std::string::npos) return at + "expected 'name = value' or '[section]'";
-    const std::string key = trim(t.substr(0, eq));
-    std::string val = trim(t.substr(eq + 1));
-    if (key.empty()) return at + "expected 'name = value' or '[section]'";
-    const std::string name = section.empty() ? key : section + "." + key;
-    TomlEntry e;
-    e.line = no;
-    e.def = core::find_param(name.c_str());
-    if (e.def == nullptr) return at + unknown_param(name);
-    if (!parse_value(val, e.value)) return at + bad_value(val, name);
-    const auto dup = seen.find(name);
-    if (dup != seen.end()) {
-      return at + name + " is given twice (first on line " + std::to_string(dup->second) + ")";
-    }
-    seen[name] = no;
-    out.push_back(e);
+    out.push_back(t);
   }
   return {};
 }
@@ -332,30 +316,42 @@ struct Ctl {
   }
 
   int param_save(const std::string& path) {
-    std::FILE* f = std::fopen(path.c_str(), "w");
+    // Written beside the target path and renamed over it: a failed save leaves the old file.
+    const std::string tmp = path + ".tmp";
+    std::FILE* f = std::fopen(tmp.c_str(), "w");
     if (f == nullptr) {
-      err("cannot write '" + path + "': " + std::strerror(errno));
+      err("cannot write '" + tmp + "': " + std::strerror(errno));
       return 1;
     }
     std::fprintf(f, "# HARMONI parameters read from %s (table hash %08x)\n",
                  client.endpoint().c_str(), core::param_table_hash());
-    std::string section = "\x01";
-    for (const auto& d : core::kParamTable) {
-      const std::string name = d.name;
+    // One [section] per prefix (TOML defines each table once), in first-appearance order.
+    auto section_of = [](const std::string& name) {
       const std::size_t dot = name.rfind('.');
-      const std::string sec = dot == std::string::npos ? "" : name.substr(0, dot);
-      if (sec != section) {
-        std::fprintf(f, "\n[%s]\n", sec.c_str());
-        section = sec;
+      return dot == std::string::npos ? std::string() : name.substr(0, dot);
+    };
+    std::vector<std::string> sections;
+    for (const auto& d : core::kParamTable) {
+      const std::string sec = section_of(d.name);
+      if (std::find(sections.begin(), sections.end(), sec) == sections.end()) {
+        sections.push_back(sec);
       }
-      std::fprintf(f, "# %s; [%g, %g] %s%s\n", d.description, d.min, d.max, d.unit,
-                   d.live ? "" : "; not live-tunable");
-      std::fprintf(f, "%s = %s\n", name.substr(dot + 1).c_str(),
-                   format_value(d, value_of(d)).c_str());
+    }
+    for (const std::string& sec : sections) {
+      if (!sec.empty()) std::fprintf(f, "\n[%s]\n", sec.c_str());
+      for (const auto& d : core::kParamTable) {
+        const std::string name = d.name;
+        if (section_of(name) != sec) continue;
+        std::fprintf(f, "# %s; [%g, %g] %s%s\n", d.description, d.min, d.max, d.unit,
+                     d.live ? "" : "; not live-tunable");
+        std::fprintf(f, "%s = %s\n", name.substr(sec.empty() ? 0 : sec.size() + 1).c_str(),
+                     format_value(d, value_of(d)).c_str());
+      }
     }
     const bool ok = std::fclose(f) == 0;
-    if (!ok) {
-      err("writing '" + path + "' failed");
+    if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
+      std::remove(tmp.c_str());
+      err("writing '" + path + "' failed: " + std::strerror(errno));
       return 1;
     }
     if (json) {

@@ -20,12 +20,14 @@
 #include <iterator>
 #include <map>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "firmware/core/crc32.hpp"
 #include "firmware/core/executive.hpp"
 #include "firmware/core/log_reader.hpp"
 #include "firmware/core/params.hpp"
+#include "firmware/nav/nav_types.hpp"
 #include "hal/posix/host_link_client.hpp"
 #include "host/cli/commands.hpp"
 
@@ -130,6 +132,116 @@ std::string decode(const std::string& path, Decoded& d) {
   return {};
 }
 
+int field_index(const core::ParsedFormat& pf, const char* name) {
+  for (std::uint8_t i = 0; i < pf.n_fields; ++i) {
+    if (std::strcmp(pf.fields[i].name, name) == 0) return i;
+  }
+  return -1;
+}
+
+const core::ParsedFormat* find_format(const Decoded& d, const char* name) {
+  for (const auto& [id, pf] : d.formats) {
+    if (std::strcmp(pf.name, name) == 0) return &pf;
+  }
+  return nullptr;
+}
+
+const std::vector<Row>& rows_of(const Decoded& d, const core::ParsedFormat& pf) {
+  static const std::vector<Row> kNone;
+  const auto it = d.rows.find(pf.msg_id);
+  return it == d.rows.end() ? kNone : it->second;
+}
+
+// The controller's static map as the log carries it (firmware/app/cycle_log.hpp): the last
+// map_info record and the map_run records from its frame on. Free cells have no runs.
+struct LogMap {
+  struct Run {
+    int cy = 0, cx0 = 0, length = 0, value = 0;
+  };
+  int width = 0, height = 0;
+  double resolution_m = 0, origin_x_m = 0, origin_y_m = 0;
+  double goal_x_m = NAN, goal_y_m = NAN, goal_yaw_rad = NAN;
+  std::vector<Run> runs;
+  std::uint64_t first_frame = 0, last_frame = 0;  // the frames the map was written in
+  std::size_t bad_runs = 0;                       // outside the map's geometry, not drawn
+
+  bool has_goal() const { return std::isfinite(goal_x_m) && std::isfinite(goal_y_m); }
+  double width_m() const { return width * resolution_m; }
+  double height_m() const { return height * resolution_m; }
+};
+
+// A cell count or index read from a log; false if it is no such thing (a damaged field).
+bool cell_number(double v, int& out) {
+  if (!(v >= 0.0 && v <= 1e6) || v != std::floor(v)) return false;
+  out = static_cast<int>(v);
+  return true;
+}
+
+// False when the log has no usable map_info record (older logs, runs without a map).
+bool find_map(const Decoded& d, LogMap& m) {
+  const core::ParsedFormat* info = find_format(d, "map_info");
+  if (info == nullptr || rows_of(d, *info).empty()) return false;
+  const int iw = field_index(*info, "width"), ih = field_index(*info, "height");
+  const int ir = field_index(*info, "resolution"), iox = field_index(*info, "origin_x");
+  const int ioy = field_index(*info, "origin_y");
+  if (iw < 0 || ih < 0 || ir < 0 || iox < 0 || ioy < 0) return false;
+  const Row& last = rows_of(d, *info).back();
+  auto at = [](const Row& r, int i) { return r.v[static_cast<std::size_t>(i)]; };
+  m.resolution_m = at(last, ir);
+  m.origin_x_m = at(last, iox);
+  m.origin_y_m = at(last, ioy);
+  if (!cell_number(at(last, iw), m.width) || !cell_number(at(last, ih), m.height) || m.width == 0 ||
+      m.height == 0 || !(m.resolution_m > 0) || !std::isfinite(m.resolution_m) ||
+      !std::isfinite(m.origin_x_m) || !std::isfinite(m.origin_y_m)) {
+    return false;
+  }
+  const int igx = field_index(*info, "goal_x"), igy = field_index(*info, "goal_y");
+  const int igyaw = field_index(*info, "goal_yaw");
+  if (igx >= 0 && igy >= 0 && igyaw >= 0) {
+    m.goal_x_m = at(last, igx);
+    m.goal_y_m = at(last, igy);
+    m.goal_yaw_rad = at(last, igyaw);
+  }
+  m.first_frame = m.last_frame = last.frame;
+  const core::ParsedFormat* run = find_format(d, "map_run");
+  if (run == nullptr) return true;
+  const int icy = field_index(*run, "cy"), icx = field_index(*run, "cx0");
+  const int il = field_index(*run, "length"), iv = field_index(*run, "value");
+  if (icy < 0 || icx < 0 || il < 0 || iv < 0) return true;
+  for (const Row& r : rows_of(d, *run)) {
+    if (r.frame < last.frame) continue;  // a run of an earlier map or goal
+    LogMap::Run x;
+    if (!cell_number(at(r, icy), x.cy) || !cell_number(at(r, icx), x.cx0) ||
+        !cell_number(at(r, il), x.length) || !cell_number(at(r, iv), x.value) || x.cy >= m.height ||
+        x.length == 0 || x.cx0 + x.length > m.width) {
+      ++m.bad_runs;
+      continue;
+    }
+    m.runs.push_back(x);
+    m.last_frame = std::max(m.last_frame, r.frame);
+  }
+  return true;
+}
+
+std::string map_summary(const LogMap& m) {
+  char b[320];
+  std::snprintf(b, sizeof b,
+                "%d x %d cells at %.3f m (%.2f m x %.2f m, origin %.3f, %.3f), %zu runs in frames "
+                "%" PRIu64 " .. %" PRIu64,
+                m.width, m.height, m.resolution_m, m.width_m(), m.height_m(), m.origin_x_m,
+                m.origin_y_m, m.runs.size(), m.first_frame, m.last_frame);
+  std::string s = b;
+  if (m.has_goal()) {
+    std::snprintf(b, sizeof b, ", goal (%.3f m, %.3f m, %.3f rad)", m.goal_x_m, m.goal_y_m,
+                  m.goal_yaw_rad);
+    s += b;
+  } else {
+    s += ", no goal";
+  }
+  if (m.bad_runs > 0) s += ", " + std::to_string(m.bad_runs) + " runs outside the map skipped";
+  return s;
+}
+
 std::string column_name(const core::ParsedField& f) {
   std::string unit;
   for (const char* p = f.unit; *p != '\0'; ++p) {
@@ -181,6 +293,12 @@ int log_info(const std::string& path) {
   if (first != UINT64_MAX) {
     std::printf("  frames %" PRIu64 " .. %" PRIu64 " (%.3f s)\n", first, last,
                 static_cast<double>(last - first) * core::kFramePeriod_s);
+  }
+  LogMap map;
+  if (find_map(d, map)) {
+    std::printf("  map: %s\n", map_summary(map).c_str());
+  } else {
+    std::printf("  no map in this log\n");
   }
   int changed = 0;
   for (const auto& [name, v] : d.params) {
@@ -292,20 +410,65 @@ struct Series {
   std::vector<double> y;
 };
 
+// A block of identical cells: runs of the same columns and value in consecutive rows merged.
+struct CellRect {
+  int cx = 0, cy = 0, w = 0, h = 0, value = 0;
+};
+
+std::vector<CellRect> merge_runs(std::vector<LogMap::Run> runs) {
+  std::sort(runs.begin(), runs.end(), [](const LogMap::Run& a, const LogMap::Run& b) {
+    return a.cy != b.cy ? a.cy < b.cy : a.cx0 < b.cx0;
+  });
+  std::vector<CellRect> rects;
+  // Rects that end in the previous row and in this one, by (cx0, length, value).
+  std::map<std::tuple<int, int, int>, std::size_t> prev, cur;
+  int row = -2;
+  for (const LogMap::Run& r : runs) {
+    if (r.cy != row) {
+      prev = r.cy == row + 1 ? std::move(cur) : decltype(prev){};
+      cur.clear();
+      row = r.cy;
+    }
+    const auto key = std::make_tuple(r.cx0, r.length, r.value);
+    const auto it = prev.find(key);
+    if (it != prev.end()) {
+      ++rects[it->second].h;
+      cur[key] = it->second;
+      prev.erase(it);
+    } else {
+      cur[key] = rects.size();
+      rects.push_back(CellRect{r.cx0, r.cy, r.length, 1, r.value});
+    }
+  }
+  return rects;
+}
+
+constexpr const char* kOccupiedFill = "#3a3a3a";
+constexpr const char* kUnknownFill = "#b4b4b4";
+constexpr const char* kGoalColor = "#2ca02c";
+
 // One inline SVG line plot; at most ~1500 points per series, so pages stay small.
+// With a map (equal axes only), the plot spans the whole map and draws it under the series.
 std::string svg_plot(const std::string& title, const std::string& xlabel,
-                     const std::vector<Series>& series, bool equal_axes = false) {
+                     const std::vector<Series>& series, bool equal_axes = false,
+                     const LogMap* map = nullptr) {
   constexpr double W = 920, L = 70, R = 160, T = 28, B = 36;
   const double h = equal_axes ? 420 : 230;
   double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+  auto include = [&](double x, double y) {
+    if (!std::isfinite(x) || !std::isfinite(y)) return;
+    x0 = std::min(x0, x);
+    x1 = std::max(x1, x);
+    y0 = std::min(y0, y);
+    y1 = std::max(y1, y);
+  };
   for (const auto& s : series) {
-    for (std::size_t i = 0; i < s.x.size(); ++i) {
-      if (!std::isfinite(s.x[i]) || !std::isfinite(s.y[i])) continue;
-      x0 = std::min(x0, s.x[i]);
-      x1 = std::max(x1, s.x[i]);
-      y0 = std::min(y0, s.y[i]);
-      y1 = std::max(y1, s.y[i]);
-    }
+    for (std::size_t i = 0; i < s.x.size(); ++i) include(s.x[i], s.y[i]);
+  }
+  if (map != nullptr) {
+    include(map->origin_x_m, map->origin_y_m);
+    include(map->origin_x_m + map->width_m(), map->origin_y_m + map->height_m());
+    if (map->has_goal()) include(map->goal_x_m, map->goal_y_m);
   }
   if (!(x0 <= x1)) x0 = 0, x1 = 1, y0 = 0, y1 = 1;
   if (x1 - x0 < 1e-12) x1 = x0 + 1;
@@ -342,6 +505,39 @@ std::string svg_plot(const std::string& title, const std::string& xlabel,
   std::snprintf(b, sizeof b, "<text x='%.0f' y='%.0f' font-size='11'>%s</text>", L + pw / 2, h - 6,
                 html_escape(xlabel).c_str());
   o += b;
+  std::vector<std::pair<std::string, const char*>> legend;  // after the series' entries
+  if (map != nullptr) {
+    // The map layer in cell coordinates: one transform takes cells to the plot's pixels (y up).
+    const double sx = map->resolution_m * pw / (x1 - x0);
+    const double sy = map->resolution_m * ph / (y1 - y0);
+    std::snprintf(b, sizeof b,
+                  "<g id='map' transform='matrix(%.6f 0 0 %.6f %.3f %.3f)' "
+                  "shape-rendering='crispEdges'>"
+                  "<rect x='0' y='0' width='%d' height='%d' fill='none' stroke='#ccc' "
+                  "vector-effect='non-scaling-stroke'/>",
+                  sx, -sy, px(map->origin_x_m), py(map->origin_y_m), map->width, map->height);
+    o += b;
+    for (const CellRect& r : merge_runs(map->runs)) {
+      std::snprintf(b, sizeof b, "<rect x='%d' y='%d' width='%d' height='%d' fill='%s'/>", r.cx,
+                    r.cy, r.w, r.h, r.value == nav::kOccUnknown ? kUnknownFill : kOccupiedFill);
+      o += b;
+    }
+    o += "</g>";
+    legend.emplace_back("occupied", kOccupiedFill);
+    legend.emplace_back("unknown", kUnknownFill);
+    if (map->has_goal()) {
+      const double gx = px(map->goal_x_m), gy = py(map->goal_y_m);
+      const double yaw = std::isfinite(map->goal_yaw_rad) ? map->goal_yaw_rad : 0.0;
+      std::snprintf(b, sizeof b,
+                    "<g id='goal'><circle cx='%.1f' cy='%.1f' r='6' fill='none' stroke='%s' "
+                    "stroke-width='2'/><line x1='%.1f' y1='%.1f' x2='%.1f' y2='%.1f' "
+                    "stroke='%s' stroke-width='2'/></g>",
+                    gx, gy, kGoalColor, gx, gy, gx + 16 * std::cos(yaw), gy - 16 * std::sin(yaw),
+                    kGoalColor);
+      o += b;
+      legend.emplace_back("goal", kGoalColor);
+    }
+  }
   for (std::size_t k = 0; k < series.size(); ++k) {
     const auto& s = series[k];
     const std::size_t stride = std::max<std::size_t>(1, s.x.size() / 1500);
@@ -359,6 +555,15 @@ std::string svg_plot(const std::string& title, const std::string& xlabel,
                   "<text x='%.0f' y='%.0f' font-size='11'>%s</text>",
                   W - R + 10, T + 14.0 * static_cast<double>(k), c, W - R + 24,
                   T + 9 + 14.0 * static_cast<double>(k), html_escape(s.name).c_str());
+    o += b;
+  }
+  for (std::size_t i = 0; i < legend.size(); ++i) {
+    const double k = static_cast<double>(series.size() + i);
+    std::snprintf(b, sizeof b,
+                  "<rect x='%.0f' y='%.0f' width='10' height='10' fill='%s'/>"
+                  "<text x='%.0f' y='%.0f' font-size='11'>%s</text>",
+                  W - R + 10, T + 14.0 * k, legend[i].second, W - R + 24, T + 9 + 14.0 * k,
+                  legend[i].first.c_str());
     o += b;
   }
   return o + "</svg>\n";
@@ -392,18 +597,20 @@ int log_report(const std::string& path, const std::string& out) {
     html += "<p class='warn'>DAMAGED: " + html_escape(d.damage()) +
             "; the plots show the records before it.</p>";
   }
+  LogMap map;
+  const bool has_map = find_map(d, map);
+  html += has_map ? "<p>map: " + html_escape(map_summary(map)) + "</p>"
+                  : std::string("<p>no map in this log</p>");
   std::size_t plots = 0;
+  bool map_drawn = false;
   for (const auto& [id, pf] : d.formats) {
     const auto it = d.rows.find(id);
     if (it == d.rows.end() || it->second.empty()) continue;
+    // The map's records are drawn under the trajectories, not plotted over time.
+    if (std::strcmp(pf.name, "map_info") == 0 || std::strcmp(pf.name, "map_run") == 0) continue;
     const auto& rows = it->second;
     html += "<h2>" + html_escape(pf.name) + " (" + std::to_string(rows.size()) + " records)</h2>";
-    auto column = [&](const std::string& name) -> int {
-      for (std::uint8_t i = 0; i < pf.n_fields; ++i) {
-        if (name == pf.fields[i].name) return i;
-      }
-      return -1;
-    };
+    auto column = [&](const char* name) { return field_index(pf, name); };
     auto xy = [&](int xi, int yi, const std::string& label) {
       Series s;
       s.name = label;
@@ -419,7 +626,10 @@ int log_report(const std::string& path, const std::string& out) {
       std::vector<Series> traj{xy(bx, by, "base")};
       const int rx = column("ref_x"), ry = column("ref_y");
       if (rx >= 0 && ry >= 0) traj.push_back(xy(rx, ry, "reference"));
-      html += svg_plot("base trajectory (map frame, m)", "x [m]", traj, true);
+      html += svg_plot(has_map && !map_drawn ? "map and base trajectory (map frame, m)"
+                                             : "base trajectory (map frame, m)",
+                       "x [m]", traj, true, has_map && !map_drawn ? &map : nullptr);
+      map_drawn = has_map;
       ++plots;
     }
     // Every other field: one time plot per group (q_lra_0..6 together).
@@ -448,6 +658,10 @@ int log_report(const std::string& path, const std::string& out) {
       html += svg_plot(title, "t [s]", ss);
       ++plots;
     }
+  }
+  if (has_map && !map_drawn) {  // a map but no trajectory to draw over it
+    html += "<h2>map</h2>" + svg_plot("map (map frame, m)", "x [m]", {}, true, &map);
+    ++plots;
   }
   if (plots == 0) html += "<p>No data records to plot.</p>";
   html += "</body></html>\n";

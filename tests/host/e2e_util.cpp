@@ -12,6 +12,9 @@
 #include <iterator>
 #include <sstream>
 #include <thread>
+#include <vector>
+
+#include "hal/posix/host_link_client.hpp"
 
 namespace harmoni::e2e {
 
@@ -52,12 +55,41 @@ void write_text(const std::string& path, const std::string& text) {
   f << text;
 }
 
-bool Firmware::start(double seconds, const std::string& extra) {
+const char* target_name(TargetKind k) { return k == TargetKind::kSim ? "sim" : "firmware"; }
+
+namespace {
+
+// Waits until the target's loop has run `frames` frames (status over the link).
+bool wait_for_frames(int port, std::uint64_t frames) {
+  hal::HostLinkClient c;
+  if (!c.open("127.0.0.1:" + std::to_string(port)).empty()) return false;
+  c.set_timeout(200, 1);
+  const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (std::chrono::steady_clock::now() < until) {
+    std::vector<hal::StatusEntry> st;
+    if (c.status(st).empty()) {
+      for (const auto& s : st) {
+        if (s.name == "frame" && s.u >= frames) return true;
+      }
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  return false;
+}
+
+}  // namespace
+
+bool Target::start(double seconds, const std::string& extra) {
   static int count = 0;
-  out_path_ = temp_dir() + "/fw" + std::to_string(++count) + ".out";
+  out_path_ = temp_dir() + "/" + target_name(kind_) + std::to_string(++count) + ".out";
   std::ostringstream cmd;
-  cmd << "exec " << HARMONI_FW_BIN << " --synthetic " << seconds << " --link 127.0.0.1:0 " << extra
-      << " > " << out_path_ << " 2>&1";
+  if (kind_ == TargetKind::kSim) {
+    cmd << "exec " << HARMONI_CLI_BIN << " sim --quiet --link 127.0.0.1:0 --linger " << seconds
+        << " " << extra << " > " << out_path_ << " 2>&1";
+  } else {
+    cmd << "exec " << HARMONI_FW_BIN << " --synthetic " << seconds << " --link 127.0.0.1:0 "
+        << extra << " > " << out_path_ << " 2>&1";
+  }
   pid_ = ::fork();
   if (pid_ == 0) {
     ::execl("/bin/sh", "sh", "-c", cmd.str().c_str(), static_cast<char*>(nullptr));
@@ -70,7 +102,7 @@ bool Firmware::start(double seconds, const std::string& extra) {
     const std::size_t at = out.find("host link on 127.0.0.1:");
     if (at != std::string::npos) {
       port_ = std::atoi(out.c_str() + at + 23);
-      return port_ > 0;
+      return port_ > 0 && wait_for_frames(port_, 300);
     }
     int st = 0;
     if (::waitpid(pid_, &st, WNOHANG) == pid_) {
@@ -83,7 +115,7 @@ bool Firmware::start(double seconds, const std::string& extra) {
   return false;
 }
 
-int Firmware::wait(double timeout_s) {
+int Target::wait(double timeout_s) {
   if (pid_ <= 0) return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
   const auto until = std::chrono::steady_clock::now() +
                      std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
@@ -99,7 +131,7 @@ int Firmware::wait(double timeout_s) {
   return -1;
 }
 
-int Firmware::stop() {
+int Target::stop() {
   if (pid_ <= 0) return WIFEXITED(status_) ? WEXITSTATUS(status_) : -1;
   ::kill(pid_, SIGTERM);
   int rc = wait(5.0);

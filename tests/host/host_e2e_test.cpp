@@ -1,5 +1,7 @@
-// End to end on loopback: harmoni-fw --synthetic with the host link, driven by `harmoni ctl`
-// and by the client class directly (for replays and load). Each test starts its own firmware
+// End to end on loopback: a running target with the host link, driven by `harmoni ctl` and by
+// the client class directly (for replays and load). Every test runs against both targets: the
+// simulator (`harmoni sim --link`, paced at real time: the paper's task with MuJoCo, the Hunter
+// emulator and the operator model) and harmoni-fw --synthetic. Each test starts its own target
 // on a free port and stops it with SIGTERM.
 #include <arpa/inet.h>
 #include <gtest/gtest.h>
@@ -10,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "firmware/core/crc32.hpp"
@@ -46,7 +49,7 @@ std::string num(double v) {
 
 double between(const core::ParamDef& d, double f) { return d.def + (d.max - d.def) * f; }
 
-class HostLinkE2E : public ::testing::Test {
+class HostLinkE2E : public ::testing::TestWithParam<TargetKind> {
  protected:
   void SetUp() override {
     dir_ = temp_dir();
@@ -58,14 +61,24 @@ class HostLinkE2E : public ::testing::Test {
   void TearDown() override { fw_.stop(); }
 
   RunResult ctl(const std::string& args) { return run_cli("ctl " + base_ + args); }
+  // A client on the target's link holding the test's key.
+  void keyed_client(hal::LinkKey& key, hal::HostLinkClient& c) {
+    ASSERT_EQ(key.load(key_), "");
+    ASSERT_EQ(c.open(fw_.endpoint()), "");
+    c.set_key(&key);
+  }
 
   std::string dir_;
   std::string key_;
   std::string base_;
-  Firmware fw_;
+  Target fw_{GetParam()};
 };
 
-TEST_F(HostLinkE2E, ParamListShowsEveryParameterWithValueDefaultRangeUnitLive) {
+std::string kind_name(const ::testing::TestParamInfo<TargetKind>& i) {
+  return target_name(i.param);
+}
+
+TEST_P(HostLinkE2E, ParamListShowsEveryParameterWithValueDefaultRangeUnitLive) {
   const auto r = ctl("--json param list");
   ASSERT_EQ(r.rc, 0) << r.out;
   for (const auto& d : core::kParamTable) {
@@ -79,7 +92,7 @@ TEST_F(HostLinkE2E, ParamListShowsEveryParameterWithValueDefaultRangeUnitLive) {
   EXPECT_NE(t.out.find(pick(true).unit), std::string::npos);
 }
 
-TEST_F(HostLinkE2E, SetThenGetShowsTheNewValueAndTheChangeIsAllOrNone) {
+TEST_P(HostLinkE2E, SetThenGetShowsTheNewValueAndTheChangeIsAllOrNone) {
   const auto& a = pick(true, 0);
   const auto& b = pick(true, 1);
   ASSERT_NE(a.id, b.id);
@@ -101,7 +114,7 @@ TEST_F(HostLinkE2E, SetThenGetShowsTheNewValueAndTheChangeIsAllOrNone) {
   EXPECT_NE(r.out.find(num(va).substr(0, 4)), std::string::npos) << r.out;
 }
 
-TEST_F(HostLinkE2E, UnknownNameSuggestsTheNearestKnownOne) {
+TEST_P(HostLinkE2E, UnknownNameSuggestsTheNearestKnownOne) {
   std::string name = pick(true).name;
   name.erase(name.size() - 2, 1);  // a typo
   const auto r = ctl("param set " + name + " 1.0");
@@ -112,14 +125,14 @@ TEST_F(HostLinkE2E, UnknownNameSuggestsTheNearestKnownOne) {
   EXPECT_EQ(ctl("param get " + name).rc, 2);
 }
 
-TEST_F(HostLinkE2E, NonLiveParameterIsRefusedWhileTheArmsMove) {
+TEST_P(HostLinkE2E, NonLiveParameterIsRefusedWhileTheArmsMove) {
   const auto& d = pick(false);
   const auto r = ctl("param set " + std::string(d.name) + " " + num(between(d, 0.5)));
   EXPECT_EQ(r.rc, 1) << r.out;
   EXPECT_NE(r.out.find("is not live-tunable"), std::string::npos) << r.out;
 }
 
-TEST_F(HostLinkE2E, BadValueWrongTypeAndMissingArgumentsAreRefused) {
+TEST_P(HostLinkE2E, BadValueWrongTypeAndMissingArgumentsAreRefused) {
   const auto& d = pick(true);
   auto r = ctl("param set " + std::string(d.name) + " fast");
   EXPECT_EQ(r.rc, 2);
@@ -132,7 +145,7 @@ TEST_F(HostLinkE2E, BadValueWrongTypeAndMissingArgumentsAreRefused) {
   EXPECT_NE(r.out.find("NAME VALUE pairs"), std::string::npos) << r.out;
 }
 
-TEST_F(HostLinkE2E, CommandWithoutKeyIsRefusedByTheTarget) {
+TEST_P(HostLinkE2E, CommandWithoutKeyIsRefusedByTheTarget) {
   const auto& d = pick(true);
   const auto r = run_cli("ctl " + fw_.link() + " param set " + d.name + " " + num(between(d, 0.5)));
   EXPECT_EQ(r.rc, 1) << r.out;
@@ -141,7 +154,7 @@ TEST_F(HostLinkE2E, CommandWithoutKeyIsRefusedByTheTarget) {
   EXPECT_EQ(run_cli("ctl " + fw_.link() + " status").rc, 0);
 }
 
-TEST_F(HostLinkE2E, WrongKeyIsRefusedAndBadKeyFilesSayWhy) {
+TEST_P(HostLinkE2E, WrongKeyIsRefusedAndBadKeyFilesSayWhy) {
   const std::string other = dir_ + "/other.key";
   write_text(other, std::string(64, 'd'));
   const auto& d = pick(true);
@@ -159,12 +172,10 @@ TEST_F(HostLinkE2E, WrongKeyIsRefusedAndBadKeyFilesSayWhy) {
   EXPECT_NE(r.out.find("needs exactly 32 raw bytes or 64 hex digits"), std::string::npos) << r.out;
 }
 
-TEST_F(HostLinkE2E, ReplayedAndTamperedCommandsAreRefused) {
+TEST_P(HostLinkE2E, ReplayedAndTamperedCommandsAreRefused) {
   hal::LinkKey key;
-  ASSERT_EQ(key.load(key_), "");
   hal::HostLinkClient c;
-  ASSERT_EQ(c.open(fw_.endpoint()), "");
-  c.set_key(&key);
+  ASSERT_NO_FATAL_FAILURE(keyed_client(key, c));
   const auto& d = pick(true);
   hal::ParamSetReply rep;
   ASSERT_EQ(c.param_set({{d.id, {core::ParamType::Float, between(d, 0.5)}}}, rep), "");
@@ -215,7 +226,7 @@ std::uint64_t status_value(const std::vector<hal::StatusEntry>& st, const std::s
   return 0;
 }
 
-TEST_F(HostLinkE2E, TwoThousandStatusRequestsLeaveTheOverrunCountUnchanged) {
+TEST_P(HostLinkE2E, TwoThousandStatusRequestsLeaveTheOverrunCountUnchanged) {
   hal::HostLinkClient c;
   ASSERT_EQ(c.open(fw_.endpoint()), "");
   std::vector<hal::StatusEntry> before, st, after;
@@ -245,7 +256,7 @@ TEST_F(HostLinkE2E, TwoThousandStatusRequestsLeaveTheOverrunCountUnchanged) {
   EXPECT_GE(status_value(after, "link.requests"), 2000u);
 }
 
-TEST_F(HostLinkE2E, SaveDiffLoadRoundTrip) {
+TEST_P(HostLinkE2E, SaveDiffLoadRoundTrip) {
   const std::string file = dir_ + "/saved.toml";
   auto r = ctl("param save " + file);
   ASSERT_EQ(r.rc, 0) << r.out;
@@ -270,7 +281,7 @@ TEST_F(HostLinkE2E, SaveDiffLoadRoundTrip) {
   EXPECT_NE(r.out.find("nothing to change"), std::string::npos) << r.out;
 }
 
-TEST_F(HostLinkE2E, LoadRefusesABadFileWithItsLineNumber) {
+TEST_P(HostLinkE2E, LoadRefusesABadFileWithItsLineNumber) {
   const std::string file = dir_ + "/bad.toml";
   const auto& d = pick(true);
   const std::string name = d.name;
@@ -290,16 +301,53 @@ TEST_F(HostLinkE2E, LoadRefusesABadFileWithItsLineNumber) {
   EXPECT_NE(r.out.find(":2: unknown parameter"), std::string::npos) << r.out;
 }
 
-TEST_F(HostLinkE2E, StatusAndModeForce) {
+TEST_P(HostLinkE2E, StatusAndModeForce) {
   auto r = ctl("--json status");
   ASSERT_EQ(r.rc, 0) << r.out;
   for (const char* f : {"\"frame\"", "\"fault_flags\"", "\"notifications\"", "\"exec.overruns\"",
                         "\"log.dropped_frames\"", "\"task.control.overruns\""}) {
     EXPECT_NE(r.out.find(f), std::string::npos) << f << " in " << r.out;
   }
+  // The mode by name, the base supervisor and the firmware's CAN counters.
+  for (const char* f : {"\"mode.name\"", "\"base.state\"", "\"base.commands_sent\"",
+                        "\"can.rx_accepted\"", "\"can.rx_unknown_id\"", "\"can.rx_wrong_dlc\""}) {
+    EXPECT_NE(r.out.find(f), std::string::npos) << f << " in " << r.out;
+  }
+  hal::HostLinkClient c;
+  ASSERT_EQ(c.open(fw_.endpoint()), "");
+  std::vector<hal::StatusEntry> st;
+  ASSERT_EQ(c.status(st), "");
+  auto text_of = [&](const std::string& name) {
+    for (const auto& e : st) {
+      if (e.name == name) return e.text;
+    }
+    return std::string("(missing)");
+  };
+  auto u64_of = [&](const std::string& name) {
+    for (const auto& e : st) {
+      if (e.name == name) return e.u;
+    }
+    return std::uint64_t{0};
+  };
+  if (GetParam() == TargetKind::kSim) {
+    // The simulated Hunter answers over the CAN frames: the supervisor runs and counts them.
+    EXPECT_EQ(text_of("mode.name"), "NAV");
+    EXPECT_EQ(text_of("base.state"), "running");
+    EXPECT_GT(u64_of("can.rx_accepted"), 20u);  // the emulator's 0x211/0x221/... since frame 0
+    EXPECT_GT(u64_of("base.commands_sent"), 10u);
+  }
   r = ctl("mode force nav");
   EXPECT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("delivered to the controller at frame"), std::string::npos) << r.out;
+  if (GetParam() == TargetKind::kSim) {
+    r = ctl("mode force manip");
+    ASSERT_EQ(r.rc, 0) << r.out;
+    for (int i = 0; i < 50 && text_of("mode.name") != "MANIP"; ++i) {  // status: every 10 frames
+      usleep(10000);
+      ASSERT_EQ(c.status(st), "");
+    }
+    EXPECT_EQ(text_of("mode.name"), "MANIP");
+  }
   r = ctl("mode force fly");
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.out.find("nav|manip"), std::string::npos) << r.out;
@@ -323,16 +371,18 @@ TEST(HostLinkTimeout, NothingListeningGivesAClearMessage) {
   EXPECT_NE(r.out.find("is harmoni-fw running with --link"), std::string::npos) << r.out;
 }
 
-TEST(HostLinkPersistence, AcceptedChangesSurviveARestart) {
+class HostLinkPersistence : public ::testing::TestWithParam<TargetKind> {};
+
+TEST_P(HostLinkPersistence, AcceptedChangesSurviveARestart) {
   const std::string dir = temp_dir();
   const std::string key = dir + "/persist.key";
-  const std::string params = dir + "/persist.params";
+  const std::string params = dir + "/persist_" + std::string(target_name(GetParam())) + ".params";
   std::remove(params.c_str());
   write_text(key, std::string(64, 'e'));
   const auto& d = pick(true);
   const double v = between(d, 0.5);
   {
-    Firmware fw;
+    Target fw(GetParam());
     ASSERT_TRUE(fw.start(30, "--key " + key + " --params " + params)) << fw.output();
     EXPECT_NE(fw.output().find("starting from the defaults"), std::string::npos);
     const auto r =
@@ -340,13 +390,145 @@ TEST(HostLinkPersistence, AcceptedChangesSurviveARestart) {
     ASSERT_EQ(r.rc, 0) << r.out;
     EXPECT_NE(r.out.find("saved to " + params), std::string::npos) << r.out;
   }
-  Firmware fw;
+  Target fw(GetParam());
   ASSERT_TRUE(fw.start(30, "--params " + params)) << fw.output();
   EXPECT_NE(fw.output().find("parameters loaded from " + params), std::string::npos) << fw.output();
   const auto r = run_cli("ctl " + fw.link() + " --json param get " + d.name);
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find(num(v).substr(0, 4)), std::string::npos) << r.out;
 }
+
+// A target that answers every request once, with an answer the test shapes: unsigned, or
+// signed with another key. A client holding the key must take neither.
+class FakeTarget {
+ public:
+  explicit FakeTarget(const hal::LinkKey* sign_with) : key_(sign_with) {
+    fd_ = ::socket(AF_INET, SOCK_DGRAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ::bind(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a);
+    socklen_t len = sizeof a;
+    ::getsockname(fd_, reinterpret_cast<sockaddr*>(&a), &len);
+    port_ = ntohs(a.sin_port);
+    thread_ = std::thread([this] { serve(); });
+  }
+  ~FakeTarget() {
+    ::shutdown(fd_, SHUT_RDWR);
+    ::close(fd_);
+    thread_.join();
+  }
+  std::string endpoint() const { return "127.0.0.1:" + std::to_string(port_); }
+
+ private:
+  void serve() {
+    for (int i = 0; i < 8; ++i) {
+      std::uint8_t buf[hal::link::kMaxFrame];
+      sockaddr_in peer{};
+      socklen_t plen = sizeof peer;
+      const ssize_t n =
+          ::recvfrom(fd_, buf, sizeof buf, 0, reinterpret_cast<sockaddr*>(&peer), &plen);
+      if (n <= 0) return;
+      hal::link::FrameView v;
+      if (hal::link::decode_frame(buf, static_cast<std::size_t>(n), v) !=
+          hal::link::DecodeStatus::kOk) {
+        continue;
+      }
+      hal::link::FrameHeader h = v.h;
+      h.type = static_cast<std::uint8_t>(h.type | hal::link::kResponseBit);
+      // A well-formed one-page status answer: total 1, start 0, one entry "frame" = 7.
+      std::vector<std::uint8_t> p = {1, 0, 0, 0, 1, 5, 'f', 'r', 'a', 'm', 'e', 0};
+      for (int b = 0; b < 8; ++b) p.push_back(b == 0 ? 7 : 0);
+      std::uint8_t out[hal::link::kMaxFrame];
+      const std::size_t len = hal::link::encode_frame(h, p.data(), p.size(), key_, out, sizeof out);
+      ::sendto(fd_, out, len, 0, reinterpret_cast<sockaddr*>(&peer), plen);
+    }
+  }
+  const hal::LinkKey* key_;
+  int fd_ = -1;
+  int port_ = 0;
+  std::thread thread_;
+};
+
+TEST(HostLinkAnswers, WithAKeyUnsignedOrForeignSignedAnswersAreRefused) {
+  const std::string dir = temp_dir();
+  write_text(dir + "/ours.key", std::string(64, 'a'));
+  write_text(dir + "/theirs.key", std::string(64, 'b'));
+  hal::LinkKey ours, theirs;
+  ASSERT_EQ(ours.load(dir + "/ours.key"), "");
+  ASSERT_EQ(theirs.load(dir + "/theirs.key"), "");
+  std::vector<hal::StatusEntry> st;
+  {
+    FakeTarget unsigned_target(nullptr);
+    hal::HostLinkClient c;
+    ASSERT_EQ(c.open(unsigned_target.endpoint()), "");
+    ASSERT_EQ(c.status(st), "");  // without a key the client cannot check, and takes it
+    ASSERT_EQ(st.size(), 1u);
+    EXPECT_EQ(st[0].u, 7u);
+    c.set_key(&ours);
+    EXPECT_NE(c.status(st).find("is not signed"), std::string::npos);
+  }
+  {
+    FakeTarget forger(&theirs);
+    hal::HostLinkClient c;
+    ASSERT_EQ(c.open(forger.endpoint()), "");
+    c.set_key(&ours);
+    EXPECT_NE(c.status(st).find("authentication failed"), std::string::npos);
+  }
+  {
+    FakeTarget genuine(&ours);
+    hal::HostLinkClient c;
+    ASSERT_EQ(c.open(genuine.endpoint()), "");
+    c.set_key(&ours);
+    ASSERT_EQ(c.status(st), "");
+    EXPECT_EQ(st[0].u, 7u);
+  }
+}
+
+TEST_P(HostLinkE2E, AnswersAreSignedWhenTheTargetHasAKey) {
+  hal::LinkKey key;
+  hal::HostLinkClient c;
+  ASSERT_NO_FATAL_FAILURE(keyed_client(key, c));
+  hal::LinkReply reply;
+  const std::uint16_t id = pick(true).id;
+  ASSERT_EQ(
+      c.request(hal::link::MsgType::kParamGet,
+                {static_cast<std::uint8_t>(id & 0xFF), static_cast<std::uint8_t>(id >> 8)}, reply),
+      "");
+  EXPECT_FALSE(reply.is_error) << reply.message;
+  EXPECT_TRUE(reply.has_mac);
+  EXPECT_TRUE(reply.signed_ok);
+}
+
+TEST(SimHostLink, ATunedRunReplaysByteForByte) {
+  // Host-link commands enter the simulator's cycle inputs, so its trace holds them and a replay
+  // reproduces the tuned run's log exactly.
+  const std::string dir = temp_dir();
+  const std::string key = dir + "/tuned.key";
+  write_text(key, std::string(64, 'f'));
+  const std::string trace = dir + "/tuned.trace";
+  const std::string log = dir + "/tuned.hlog";
+  Target sim(TargetKind::kSim);
+  ASSERT_TRUE(sim.start(10, "--max-time 4 --key " + key + " --trace " + trace + " --log " + log))
+      << sim.output();
+  const auto& d = pick(true);
+  auto r = run_cli("ctl " + sim.link() + " --key " + key + " param set " + d.name + " " +
+                   num(between(d, 0.5)));
+  ASSERT_EQ(r.rc, 0) << r.out;
+  usleep(300000);
+  sim.stop();
+  r = run_cli("replay " + trace + " --compare " + log);
+  EXPECT_EQ(r.rc, 0) << r.out << sim.output();
+  r = run_cli("log csv " + log + " -o " + dir + "/tuned_csv");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(read_text(dir + "/tuned_csv/param_change.csv").find(std::to_string(d.id)),
+            std::string::npos);
+}
+
+INSTANTIATE_TEST_SUITE_P(Targets, HostLinkE2E,
+                         ::testing::Values(TargetKind::kSim, TargetKind::kFirmware), kind_name);
+INSTANTIATE_TEST_SUITE_P(Targets, HostLinkPersistence,
+                         ::testing::Values(TargetKind::kSim, TargetKind::kFirmware), kind_name);
 
 }  // namespace
 }  // namespace harmoni::e2e

@@ -1,5 +1,6 @@
 // The control path allocates nothing after init: 100,000 executive frames on synthetic input
-// (parameter commits, arm-state loss, NaN bursts included) with every allocation counted.
+// (parameter commits, arm-state loss, NaN bursts included) with every allocation counted, and
+// the frames that write the densest map into the log.
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -54,6 +55,35 @@ TEST(ZeroAlloc, HundredThousandFramesAfterInitAllocateNothing) {
   // The run exercised the paths that could allocate: notifications and log records happened.
   EXPECT_GT(notifications, 0u);
   EXPECT_GT(log_bytes, 0u);
+}
+
+TEST(ZeroAlloc, WritingTheMapIntoTheLogAllocatesNothing) {
+  auto ctl = std::make_unique<app::Controller>();
+  auto map = std::make_unique<nav::OccupancyGrid>();
+  map->geometry.width = nav::kMaxGridWidth;
+  map->geometry.height = nav::kMaxGridHeight;
+  for (int cy = 0; cy < nav::kMaxGridHeight; ++cy) {
+    for (int cx = 0; cx < nav::kMaxGridWidth; ++cx) {
+      map->set(cx, cy, (cx + cy) % 2 ? nav::kOccOccupied : nav::kOccUnknown);
+    }
+  }
+  ASSERT_EQ(ctl->set_map(*map), nullptr);
+  ctl->set_goal({10.0, 10.0, 0.0});
+  auto in = std::make_unique<app::CycleInput>();
+  auto out = std::make_unique<app::CycleOutput>();
+  hal::SyntheticInput gen(7);
+
+  test::alloc_guard_reset();
+  int frames = 0;
+  for (; frames < 20000 && ctl->map_log().pending(); ++frames) {
+    gen.next(*in);
+    ctl->step(*in, *out);
+  }
+  const auto c = test::alloc_guard_counts();
+
+  EXPECT_FALSE(ctl->map_log().pending()) << "the map was not written in " << frames << " frames";
+  EXPECT_EQ(c.total(), 0u) << "news " << c.news << " deletes " << c.deletes << " mallocs "
+                           << c.mallocs << " frees " << c.frees;
 }
 
 }  // namespace

@@ -122,6 +122,45 @@ Eigen::Vector3d world_to_frame(const sim::FramePose& f, const Eigen::Vector3d& w
   return f.R.transpose() * (w - f.p);
 }
 
+struct TrackPoint {
+  std::uint64_t k;  // sample index (10 ms)
+  double x_m, y_m;
+};
+
+double segment_distance(const TrackPoint& a, const TrackPoint& b, double x, double y) {
+  const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
+  const double len2 = dx * dx + dy * dy;
+  double t = len2 > 0.0 ? ((x - a.x_m) * dx + (y - a.y_m) * dy) / len2 : 0.0;
+  t = std::clamp(t, 0.0, 1.0);
+  return std::hypot(x - (a.x_m + t * dx), y - (a.y_m + t * dy));
+}
+
+// Spatial deviation of the base's track from the reference track (the DWA poses the base was
+// pulled towards): for each base sample, the distance to the nearest reference segment recorded
+// within 3 s of it. Unlike the pose-vs-pose error, a base that follows the reference line late
+// scores zero; only leaving the line counts.
+void path_deviation(const std::vector<TrackPoint>& base, const std::vector<TrackPoint>& ref,
+                    double& mae_m, double& max_m) {
+  constexpr std::uint64_t kWindow = 300;
+  mae_m = max_m = 0.0;
+  if (base.empty() || ref.size() < 2) return;
+  double sum = 0.0;
+  std::size_t n = 0, lo = 0;
+  for (const TrackPoint& p : base) {
+    while (lo + 1 < ref.size() && ref[lo + 1].k + kWindow < p.k) ++lo;
+    double best = 1e9;
+    for (std::size_t i = lo; i + 1 < ref.size() && ref[i].k <= p.k + kWindow; ++i) {
+      if (ref[i + 1].k - ref[i].k > 2) continue;  // a gap in the reference: no segment
+      best = std::min(best, segment_distance(ref[i], ref[i + 1], p.x_m, p.y_m));
+    }
+    if (best >= 1e9) continue;
+    sum += best;
+    max_m = std::max(max_m, best);
+    ++n;
+  }
+  mae_m = n ? sum / static_cast<double>(n) : 0.0;
+}
+
 }  // namespace
 
 const char* condition_name(SimCondition c) {
@@ -186,7 +225,6 @@ SimSummary run_sim(const SimOptions& opt) {
     }
   }
   MonotonicClock wall;
-  const std::uint64_t pace_start_ns = wall.now_ns();
   plant->set_base_pose(sc.start_x_m, sc.start_y_m, sc.start_yaw_rad);
   plant->set_object_position(sc.object_x_m, sc.object_y_m, sc.object_z_m + 0.02);
 
@@ -197,6 +235,13 @@ SimSummary run_sim(const SimOptions& opt) {
   const LidarModel lidar;
   const CameraModel camera;
 
+  TargetLink link;
+  LinkOptions lopt = opt.link;
+  lopt.log_path = opt.log_path;
+  const LinkSay say = opt.say ? opt.say : [](const char*, const std::string&) {};
+  sum.error = link.load(lopt, say);
+  if (!sum.error.empty()) return sum;
+
   std::unique_ptr<LogFileWriter> log;
   if (!opt.log_path.empty()) {
     log = std::make_unique<LogFileWriter>();
@@ -206,12 +251,47 @@ SimSummary run_sim(const SimOptions& opt) {
 
   auto in = std::make_unique<app::CycleInput>();
   auto out = std::make_unique<app::CycleOutput>();
+  // Persisted parameters go in as init frames, recorded and logged like every other frame.
+  sum.error = link.apply_params(
+      *ctl, *in, *out,
+      [&](const app::CycleInput& ci, const app::CycleOutput& co) {
+        if (trace) trace->append(ci);
+        if (log) {
+          log->push(co);
+          log->drain();
+        }
+      },
+      say);
+  if (!sum.error.empty()) {
+    sum.error_status = 1;
+    return sum;
+  }
+  sum.error = link.open(*ctl, say);
+  if (!sum.error.empty()) {
+    sum.error_status = 1;
+    return sum;
+  }
+  HostLinkServer* server = link.server();
+  const bool paced = bus != nullptr || opt.realtime;
+  if (paced) {
+    // With the host link, as on the target: the loop thread at SCHED_FIFO with memory locked
+    // (the server thread, started above, keeps the normal policy), so link traffic cannot
+    // preempt it. Not for --base-can alone: a loop catching up at FIFO priority would starve an
+    // emulator process on the same machine.
+    ctl->executive().set_timing_hook(&wall);
+    if (server != nullptr) {
+      for (const std::string& w : setup_realtime(RtConfig{}).warnings) say("warning", w);
+    }
+  }
+  std::uint64_t prev_start_ns = 0;
+  std::uint64_t pace_start_ns = wall.now_ns();
   core::FixedVector<core::CanFrame, app::kMaxCanRx> emu_tx;
   gen::panda::Pose home_pose;
   gen::panda::Jacobian J;
   gen::panda::pose_jacobian_flange(arm::to_vec7(modes::kLraHome_rad), home_pose, J);
 
   std::deque<std::pair<bool, app::BasePose>> ref_history;  // at 100 Hz, for the deviation
+  std::vector<TrackPoint> ref_track, base_track;           // at 100 Hz, for the path deviation
   double dev_x_sum = 0.0, dev_y_sum = 0.0;
   std::uint64_t dev_n = 0;
   std::uint64_t nav_frames = 0, manip_frames = 0;
@@ -231,13 +311,27 @@ SimSummary run_sim(const SimOptions& opt) {
     ci.lra = plant->lra_state();
     ci.fra = plant->fra_state();
     ci.gripper = plant->gripper_state();
-    if (bus) {
-      // Paced: frame f starts f ms after the start, as on the target.
-      const std::uint64_t due = pace_start_ns + f * 1000000ull;
+    if (opt.stop && opt.stop()) {
+      sum.outcome = "stopped by a signal in mode " + std::string(modes::mode_name(ctl->mode()));
+      break;
+    }
+    if (paced) {
+      // Frame f starts f ms after the start, as on the target. A loop more than 20 ms behind
+      // (a loaded machine, a sanitizer build) drops the backlog instead of racing to catch up.
+      std::uint64_t due = pace_start_ns + f * 1000000ull;
+      if (wall.now_ns() > due + 20000000ull) {
+        pace_start_ns += wall.now_ns() - due;
+        due = pace_start_ns + f * 1000000ull;
+      }
       while (wall.now_ns() < due) {
         timespec ts{0, static_cast<long>(std::min<std::uint64_t>(due - wall.now_ns(), 200000))};
         nanosleep(&ts, nullptr);
       }
+      const std::uint64_t now = wall.now_ns();
+      if (prev_start_ns != 0 && now - prev_start_ns > 2000000ull) ++sum.late_wakeups;
+      prev_start_ns = now;
+    }
+    if (bus) {
       bus->service();
       core::CanFrame rx[app::kMaxCanRx];
       const std::size_t n = bus->receive(rx, app::kMaxCanRx);
@@ -307,6 +401,7 @@ SimSummary run_sim(const SimOptions& opt) {
     }
     ci.keys = act.keys;
 
+    if (server) server->frame_input(ci);  // a host-link command, recorded in the trace
     if (trace) trace->append(ci);
     const auto t0 = std::chrono::steady_clock::now();
     ctl->step(ci, *out);
@@ -315,6 +410,11 @@ SimSummary run_sim(const SimOptions& opt) {
     if (log) {
       log->push(*out);
       log->drain();
+    }
+    if (server) {
+      server->frame_output(
+          *out, *ctl,
+          {log ? log->dropped_frames() : 0, sum.late_wakeups, bus ? &bus->stats() : nullptr});
     }
 
     // The world answers: the base over CAN, the arms in MuJoCo.
@@ -360,6 +460,10 @@ SimSummary run_sim(const SimOptions& opt) {
     if (f % 10 == 0) {
       const app::Telemetry& t = out->telemetry;
       ref_history.emplace_back(t.ref_valid && m == Mode::Nav, t.ref);
+      if (t.ref_valid && m == Mode::Nav) ref_track.push_back({f / 10, t.ref.x_m, t.ref.y_m});
+      if (m == Mode::Nav && std::fabs(base_speed) > 0.05) {
+        base_track.push_back({f / 10, nb.x_m, nb.y_m});
+      }
       const std::size_t lag =
           static_cast<std::size_t>(ctl->params().get_int(core::ParamId::kHapticLookahead));
       if (ref_history.size() > lag) {
@@ -397,15 +501,25 @@ SimSummary run_sim(const SimOptions& opt) {
       std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   if (log) {
     const std::string e = log->close();
-    if (!e.empty()) sum.error = e;
+    if (!e.empty()) {
+      sum.error = e;
+      sum.error_status = 1;
+    }
   }
   if (trace) {
     const std::string e = trace->save(opt.trace_path);
-    if (!e.empty()) sum.error = e;
+    if (!e.empty()) {
+      sum.error = e;
+      sum.error_status = 1;
+    }
   }
+  link.finish(opt.linger_s, opt.stop);
+  sum.link_counters = link.counters_line();
+  sum.overruns = ctl->executive().total_overruns();
   sum.frames = f;
   sum.nav_time_s = static_cast<double>(nav_frames) / 1000.0;
   sum.manip_time_s = static_cast<double>(manip_frames) / 1000.0;
+  path_deviation(base_track, ref_track, sum.path_dev_mae_m, sum.path_dev_max_m);
   sum.dev_mae_x_m = dev_n ? dev_x_sum / static_cast<double>(dev_n) : 0.0;
   sum.dev_mae_y_m = dev_n ? dev_y_sum / static_cast<double>(dev_n) : 0.0;
   sum.collisions = plant->collision_count() + base_collisions;

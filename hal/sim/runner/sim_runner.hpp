@@ -7,6 +7,7 @@
 #include <string>
 
 #include "firmware/nav/nav_types.hpp"
+#include "hal/posix/link_setup.hpp"
 #include "hal/sim/scenario.hpp"
 
 namespace harmoni::hal {
@@ -25,6 +26,14 @@ struct SimOptions {
   // The loop then runs paced at real time, and the base pose comes from the 0x221 odometry.
   std::string base_can;
   std::function<void(const std::string&)> progress;  // a line every few simulated seconds
+  // The host link, as on harmoni-fw (--link, --key, --params): people tune the simulated robot
+  // with `harmoni ctl` exactly as the real one. Commands enter the recorded trace, so a replay
+  // reproduces a tuned run too.
+  LinkOptions link;
+  LinkSay say;                 // the link's messages (warnings, "host link on ADDR:PORT")
+  bool realtime = false;       // pace frames to the wall clock (always with base_can)
+  double linger_s = 0.0;       // after the run, keep answering the link this long
+  std::function<bool()> stop;  // polled every frame: true ends the run (SIGINT, SIGTERM)
 };
 
 struct SimSummary {
@@ -34,6 +43,10 @@ struct SimSummary {
   double manip_time_s = 0.0;
   double dev_mae_x_m = 0.0;  // along-track, base vs the reference pose it was pulled to
   double dev_mae_y_m = 0.0;  // cross-track
+  // Distance of the base's track from the reference track (nearest segment within 3 s):
+  // leaving the reference line, independent of lagging along it.
+  double path_dev_mae_m = 0.0;
+  double path_dev_max_m = 0.0;
   std::uint64_t collisions = 0;
   double min_obstacle_dist_m = 0.0;
   std::uint64_t frames = 0;
@@ -41,7 +54,11 @@ struct SimSummary {
   double worst_frame_us = 0.0;   // longest Controller::step
   std::uint32_t mode_changes = 0;
   std::uint32_t distractions = 0;
-  std::string error;  // set if the run could not start (bad scenario, map, model)
+  std::string error;               // set if the run could not start (bad scenario, map, model)
+  int error_status = 2;            // exit status for `error`: 2 bad input, 1 the run itself failed
+  std::uint64_t late_wakeups = 0;  // paced runs: frames started more than 2 ms late
+  std::uint64_t overruns = 0;      // paced runs: executive task-budget overruns
+  std::string link_counters;       // the host link's counters line, if it ran
 };
 
 SimSummary run_sim(const SimOptions& opt);

@@ -1,4 +1,4 @@
-#include "hal/sim/toml_lite.hpp"
+#include "hal/common/toml_lite.hpp"
 
 #include <cerrno>
 #include <cstdlib>
@@ -63,6 +63,7 @@ std::vector<std::string> TomlDoc::subtables(const std::string& prefix) const {
 std::string TomlDoc::parse(const std::string& text) {
   values_.clear();
   tables_.clear();
+  order_.clear();
   std::istringstream in(text);
   std::string raw;
   std::string table;
@@ -85,12 +86,15 @@ std::string TomlDoc::parse(const std::string& text) {
       continue;
     }
     const auto eq = line.find('=');
-    if (eq == std::string::npos) return err("expected 'key = value'");
+    if (eq == std::string::npos) return err("expected 'name = value' or '[table]'");
     const std::string key = trim(line.substr(0, eq));
     const std::string val = trim(line.substr(eq + 1));
     if (!valid_key(key)) return err("bad key '" + key + "'");
     const std::string full = table.empty() ? key : table + "." + key;
-    if (values_.count(full) != 0) return err("key '" + full + "' is given twice");
+    if (values_.count(full) != 0) {
+      return err("'" + full + "' is given twice (first on line " +
+                 std::to_string(values_[full].line) + ")");
+    }
     TomlValue v;
     v.line = line_no;
     if (val.empty()) return err("key '" + key + "' has no value");
@@ -118,8 +122,10 @@ std::string TomlDoc::parse(const std::string& text) {
     } else {
       v.kind = TomlValue::Kind::Number;
       if (!parse_number(val, v.num)) return err("'" + val + "' is not a number, string or bool");
+      v.integer = val.find_first_not_of("+-0123456789") == std::string::npos;
     }
     values_[full] = v;
+    order_.push_back(full);
   }
   return {};
 }

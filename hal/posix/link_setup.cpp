@@ -1,0 +1,123 @@
+#include "hal/posix/link_setup.hpp"
+
+#include <chrono>
+#include <cinttypes>
+#include <cstdio>
+#include <thread>
+#include <vector>
+
+#include "hal/posix/host_link_protocol.hpp"
+#include "hal/replay/replay_runner.hpp"
+
+namespace harmoni::hal {
+
+std::string TargetLink::load(const LinkOptions& opt, const LinkSay& say) {
+  opt_ = opt;
+  if (!opt.key_path.empty() && opt.link.empty()) {
+    return "--key is the host link's key: give --link ADDR:PORT too";
+  }
+  if (!opt.link.empty()) {
+    std::string addr, err;
+    std::uint16_t port = 0;
+    if (!link::parse_endpoint(opt.link, addr, port, err)) return "--link: " + err;
+  }
+  if (!opt.key_path.empty()) {
+    const std::string err = key_.load(opt.key_path);
+    if (!err.empty()) return err;
+  }
+  if (opt.params_path.empty()) return {};
+  params_ = load_param_file(opt.params_path);
+  for (const auto& n : params_.notes) say("warning", n);
+  if (!params_.error.empty()) say("warning", params_.error);
+  if (!params_.found) {
+    say("info", "no parameter file '" + opt.params_path + "' yet; starting from the defaults");
+  }
+  return {};
+}
+
+std::string TargetLink::apply_params(
+    app::Controller& ctl, app::CycleInput& in, app::CycleOutput& out,
+    const std::function<void(const app::CycleInput&, const app::CycleOutput&)>& each,
+    const LinkSay& say) {
+  if (!params_.loaded) return {};
+  char why[256];
+  std::vector<core::ParamAssignment> changes;
+  for (int live = 0; live < 2; ++live) {
+    for (const auto& a : params_.values) {
+      const auto r = core::ParamStore::check(a, false);
+      if (!r.ok()) {
+        return "the firmware refused parameter file '" + opt_.params_path +
+               "': " + core::format_param_result(r, why, sizeof why);
+      }
+      const core::ParamDef* d = core::find_param(a.id);
+      if (d->live == (live == 1) && a.value.value != ctl.params().value_at(core::param_index(a.id)))
+        changes.push_back(a);
+    }
+  }
+  std::size_t i = 0;
+  std::uint32_t commit = 0xF0000000u;
+  while (i < changes.size()) {
+    in = app::CycleInput{};
+    in.params.commit_id = ++commit;
+    for (; i < changes.size() && !in.params.items.full(); ++i)
+      in.params.items.push_back(changes[i]);
+    ctl.step(in, out);
+    if (each) each(in, out);
+    if (!out.param_ack.result.ok()) {
+      return "the firmware refused parameter file '" + opt_.params_path +
+             "': " + core::format_param_result(out.param_ack.result, why, sizeof why);
+    }
+  }
+  char line[512];
+  std::snprintf(line, sizeof line, "parameters loaded from %s (copy %c, seq %u, %zu changed)",
+                opt_.params_path.c_str(), params_.copy, params_.seq, changes.size());
+  say("info", line);
+  return {};
+}
+
+std::string TargetLink::open(const app::Controller& ctl, const LinkSay& say) {
+  if (opt_.link.empty()) return {};
+  HostLinkConfig lc;
+  std::string err;
+  if (!link::parse_endpoint(opt_.link, lc.addr, lc.port, err)) return "--link: " + err;
+  lc.key = key_.valid() ? &key_ : nullptr;
+  lc.log_path = opt_.log_path;
+  lc.param_path = opt_.params_path;
+  lc.param_writer.resume(params_);
+  lc.build_id = build_id();
+  const std::string addr = lc.addr;
+  server_ = std::make_unique<HostLinkServer>();
+  err = server_->open(std::move(lc), ctl);
+  if (!err.empty()) {
+    server_.reset();
+    return err;
+  }
+  say("info", "host link on " + addr + ":" + std::to_string(server_->port()) +
+                  (key_.valid() ? "" : " (no --key: read-only)"));
+  server_->start_thread();
+  return {};
+}
+
+void TargetLink::finish(double linger_s, const std::function<bool()>& stop) {
+  if (!server_) return;
+  server_->set_log_complete();
+  const auto until = std::chrono::steady_clock::now() +
+                     std::chrono::milliseconds(static_cast<std::int64_t>(linger_s * 1e3));
+  while (!(stop && stop()) && std::chrono::steady_clock::now() < until) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  server_->stop_thread();
+}
+
+std::string TargetLink::counters_line() const {
+  if (!server_) return {};
+  const auto c = server_->counters();
+  char b[256];
+  std::snprintf(b, sizeof b,
+                "host link: requests %" PRIu64 "  bad frames %" PRIu64 "  auth refused %" PRIu64
+                "  replays refused %" PRIu64 "  commands %" PRIu64,
+                c.requests, c.bad_frames, c.auth_refused, c.replays_refused, c.commands_accepted);
+  return b;
+}
+
+}  // namespace harmoni::hal
