@@ -8,6 +8,9 @@ target_link_libraries(harmoni_test_support INTERFACE harmoni_hal GTest::gtest GT
 if(CMAKE_CROSSCOMPILING)
   target_compile_definitions(harmoni_test_support INTERFACE HARMONI_UNDER_QEMU_USER=1)
 endif()
+if(HARMONI_SANITIZE)
+  target_compile_definitions(harmoni_test_support INTERFACE HARMONI_SANITIZED=1)
+endif()
 
 # Unit and property tests of the core and the HAL's pure parts. Built natively, under
 # ASan+UBSan, and for aarch64 (run through qemu-user by ctest).

@@ -26,6 +26,7 @@ constexpr FieldDesc kCycleFields[] = {
     {"ref_x", "m", FieldType::F64},
     {"ref_y", "m", FieldType::F64},
     {"ref_yaw", "rad", FieldType::F64},
+    {"ref_valid", "", FieldType::U8},
     {"v_x_cmd", "mps", FieldType::F64},
     {"v_gamma_cmd", "radps", FieldType::F64},
     {"steer_inner_cmd", "rad", FieldType::F64},
@@ -128,6 +129,7 @@ void log_cycle(core::LogRecordWriter& log, std::uint64_t frame, const CycleInput
   log.f64(t.ref.x_m);
   log.f64(t.ref.y_m);
   log.f64(t.ref.yaw_rad);
+  log.u8(t.ref_valid ? 1 : 0);
   log.f64(t.v_x_cmd_mps);
   log.f64(t.v_gamma_cmd_radps);
   log.f64(t.steer_inner_cmd_rad);

@@ -243,15 +243,26 @@ TEST_P(HostLinkE2E, TwoThousandStatusRequestsLeaveTheOverrunCountUnchanged) {
   ASSERT_EQ(c.status(after), "");
   const std::uint64_t ov0 = status_value(before, "exec.overruns");
   const std::uint64_t ov1 = status_value(after, "exec.overruns");
+  const std::uint64_t ctl0 = status_value(before, "task.control.overruns");
+  const std::uint64_t ctl1 = status_value(after, "task.control.overruns");
   std::printf(
-      "2000 status requests in %.2f s; frames %llu -> %llu; exec.overruns %llu -> %llu; "
-      "late wake-ups %llu -> %llu\n",
+      "2000 status requests in %.2f s; frames %llu -> %llu; exec.overruns %llu -> %llu "
+      "(control %llu -> %llu, nav_plan %llu -> %llu); late wake-ups %llu -> %llu\n",
       s, static_cast<unsigned long long>(status_value(before, "frame")),
       static_cast<unsigned long long>(status_value(after, "frame")),
       static_cast<unsigned long long>(ov0), static_cast<unsigned long long>(ov1),
+      static_cast<unsigned long long>(ctl0), static_cast<unsigned long long>(ctl1),
+      static_cast<unsigned long long>(status_value(before, "task.nav_plan.overruns")),
+      static_cast<unsigned long long>(status_value(after, "task.nav_plan.overruns")),
       static_cast<unsigned long long>(status_value(before, "loop.late_wakeups")),
       static_cast<unsigned long long>(status_value(after, "loop.late_wakeups")));
+  // The control frame's count, always. Under the sanitizers the planner's 100 us slices run
+  // over budget by themselves (ASan makes them several times slower), so the count of every
+  // task is compared in the optimised build only.
+  EXPECT_EQ(ctl1, ctl0);
+#ifndef HARMONI_SANITIZED
   EXPECT_EQ(ov1, ov0);
+#endif
   EXPECT_GT(status_value(after, "frame"), status_value(before, "frame"));
   EXPECT_GE(status_value(after, "link.requests"), 2000u);
 }
