@@ -92,6 +92,9 @@ enum class Notification : std::uint8_t {
   kBaseRunning,
 };
 
+// A short text for a notification ("arm state lost"); nullptr for a value outside the enum.
+const char* notification_name(Notification n);
+
 struct ParamAck {
   std::uint32_t commit_id = 0;  // echoes the commit this frame answered, 0 if none
   core::ParamResult result;
@@ -128,6 +131,11 @@ enum FaultFlag : std::uint32_t {
   kFaultFraTorqueNonFinite = 1u << 3,
   kFaultBaseStopped = 1u << 4,  // the base supervisor latched a stop (see its stop reasons)
 };
+// The name of one fault bit ("LRA state lost"); nullptr for a bit no FaultFlag defines.
+const char* fault_flag_name(std::uint32_t bit);
+// Every set bit by name, comma-separated ("bit N" for unnamed ones), "none" for 0. Truncates to
+// fit; returns buf.
+const char* format_fault_flags(std::uint32_t flags, char* buf, std::size_t cap);
 
 struct CycleOutput {
   std::uint64_t frame = 0;

@@ -1,5 +1,7 @@
 #include "firmware/app/cycle_log.hpp"
 
+#include <algorithm>
+#include <cstdio>
 #include <limits>
 
 namespace harmoni::app {
@@ -246,6 +248,83 @@ void MapLog::write(core::LogRecordWriter& log, std::uint64_t frame, std::size_t 
     }
   }
   if (cy_ == g.height) pending_ = false;
+}
+
+const char* notification_name(Notification n) {
+  switch (n) {
+    case Notification::kNone:
+      return "none";
+    case Notification::kArmStateLost:
+      return "arm state lost";
+    case Notification::kArmStateRestored:
+      return "arm state restored";
+    case Notification::kTorqueFault:
+      return "torque fault";
+    case Notification::kParamsApplied:
+      return "parameters applied";
+    case Notification::kParamsRejected:
+      return "parameters rejected";
+    case Notification::kModeAlign:
+      return "object graspable: aligning the leader";
+    case Notification::kModeManip:
+      return "aligned: manipulation";
+    case Notification::kModeDrop:
+      return "dropping the object into the bin";
+    case Notification::kModeReturn:
+      return "returning the leader home";
+    case Notification::kModeNav:
+      return "navigation";
+    case Notification::kModeForced:
+      return "maintenance mode switch";
+    case Notification::kGripperClose:
+      return "gripper close";
+    case Notification::kGripperOpen:
+      return "gripper open";
+    case Notification::kBaseStopped:
+      return "base stopped (haptic stop cue)";
+    case Notification::kBaseRunning:
+      return "base running again";
+  }
+  return nullptr;
+}
+
+const char* fault_flag_name(std::uint32_t bit) {
+  switch (bit) {
+    case kFaultLraStateLost:
+      return "LRA state lost";
+    case kFaultFraStateLost:
+      return "FRA state lost";
+    case kFaultLraTorqueNonFinite:
+      return "LRA torque not finite";
+    case kFaultFraTorqueNonFinite:
+      return "FRA torque not finite";
+    case kFaultBaseStopped:
+      return "base stopped";
+    default:
+      return nullptr;
+  }
+}
+
+const char* format_fault_flags(std::uint32_t flags, char* buf, std::size_t cap) {
+  if (cap == 0) return buf;
+  buf[0] = '\0';
+  if (flags == 0) {
+    std::snprintf(buf, cap, "none");
+    return buf;
+  }
+  std::size_t len = 0;
+  for (std::uint32_t b = 0; b < 32 && len + 1 < cap; ++b) {
+    const std::uint32_t bit = 1u << b;
+    if ((flags & bit) == 0) continue;
+    const char* name = fault_flag_name(bit);
+    const char* sep = len == 0 ? "" : ", ";
+    const int n = name != nullptr ? std::snprintf(buf + len, cap - len, "%s%s", sep, name)
+                                  : std::snprintf(buf + len, cap - len, "%sbit %u", sep,
+                                                  static_cast<unsigned>(b));
+    if (n < 0) break;
+    len = std::min(cap - 1, len + static_cast<std::size_t>(n));
+  }
+  return buf;
 }
 
 }  // namespace harmoni::app

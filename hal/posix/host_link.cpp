@@ -434,6 +434,8 @@ void HostLinkServer::Impl::on_status(const link::FrameView& f, const sockaddr_in
   u64("mode", s.mode);
   text("mode.name", modes::mode_name(static_cast<modes::Mode>(s.mode)));
   u64("fault_flags", s.fault_flags);
+  char faults[200];
+  text("faults", app::format_fault_flags(s.fault_flags, faults, sizeof faults));
   u64("notifications", s.notifications);
   u64("param_changes", s.param_changes);
   u64("log.records_dropped", s.log_records_dropped);

@@ -320,7 +320,7 @@ TEST_P(HostLinkE2E, StatusAndModeForce) {
     EXPECT_NE(r.out.find(f), std::string::npos) << f << " in " << r.out;
   }
   // The mode by name, the base supervisor and the firmware's CAN counters.
-  for (const char* f : {"\"mode.name\"", "\"base.state\"", "\"base.commands_sent\"",
+  for (const char* f : {"\"mode.name\"", "\"faults\"", "\"base.state\"", "\"base.commands_sent\"",
                         "\"can.rx_accepted\"", "\"can.rx_unknown_id\"", "\"can.rx_wrong_dlc\""}) {
     EXPECT_NE(r.out.find(f), std::string::npos) << f << " in " << r.out;
   }
@@ -343,6 +343,7 @@ TEST_P(HostLinkE2E, StatusAndModeForce) {
   if (GetParam() == TargetKind::kSim) {
     // The simulated Hunter answers over the CAN frames: the supervisor runs and counts them.
     EXPECT_EQ(text_of("mode.name"), "NAV");
+    EXPECT_EQ(text_of("faults"), "none");
     EXPECT_EQ(text_of("base.state"), "running");
     EXPECT_GT(u64_of("can.rx_accepted"), 20u);  // the emulator's 0x211/0x221/... since frame 0
     EXPECT_GT(u64_of("base.commands_sent"), 10u);

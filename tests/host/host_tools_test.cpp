@@ -1,19 +1,22 @@
 // Host tools on files: log download (identical, resumable), log info/csv/report on good and
-// damaged logs, the report (with the controller's map) rendered in headless Chromium, replay
-// --compare.
+// damaged logs, the report (with the controller's map) rendered in headless Chromium, its mode
+// timeline, grouped plots, ref_valid mask and decimation, replay --compare.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <memory>
 #include <regex>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "firmware/app/cycle_io.hpp"
 #include "firmware/core/crc32.hpp"
 #include "firmware/core/log_format.hpp"
 #include "firmware/nav/nav_types.hpp"
@@ -28,6 +31,17 @@ const std::string kTrace = std::string(HARMONI_SOURCE_DIR) + "/tests/data/synthe
 void write_bytes(const std::string& path, const std::vector<unsigned char>& b) {
   std::ofstream f(path, std::ios::binary | std::ios::trunc);
   f.write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+
+// Rewrites every block CRC, so a deliberate change reads as a different record, not damage.
+void fix_block_crcs(std::vector<unsigned char>& b) {
+  std::size_t at = core::kLogHeaderSize;
+  while (at + core::kBlockOverhead <= b.size()) {
+    const std::size_t len = b[at + 6] | (b[at + 7] << 8);
+    const std::uint32_t c = core::crc32(b.data() + at + 2, 4 + 2 + len);
+    for (int i = 0; i < 4; ++i) b[at + 8 + len + i] = static_cast<unsigned char>(c >> (8 * i));
+    at += core::kBlockOverhead + len;
+  }
 }
 
 // A log from the committed trace (deterministic), written once per test process.
@@ -76,6 +90,162 @@ std::string map_log() {
     return p;
   }();
   return path;
+}
+
+// The committed trace with the maintenance switch thrown: MANIP from frame 1000, NAV again from
+// frame 3500 (the request held for 20 frames each time), in the room. The trace's own keys
+// press o at 1.45 s, so MANIP goes on to DROP in between.
+std::string forced_mode_log() {
+  static const std::string path = [] {
+    hal::Trace t;
+    EXPECT_EQ(hal::load_trace(kTrace, t), "");
+    hal::TraceWriter w;
+    w.set_init(hal::TraceInit{room_map(), true, kRoomGoal});
+    for (std::size_t f = 0; f < t.frames.size(); ++f) {
+      app::CycleInput in = t.frames[f];
+      if (f >= 1000 && f < 1020) in.force_mode = 2;
+      if (f >= 3500 && f < 3520) in.force_mode = 1;
+      w.append(in);
+    }
+    const std::string trace = temp_dir() + "/forced.trace";
+    EXPECT_EQ(w.save(trace), "");
+    const std::string p = temp_dir() + "/forced.hlog";
+    const auto r = run_cli("replay " + trace + " --out " + p);
+    EXPECT_EQ(r.rc, 0) << r.out;
+    return p;
+  }();
+  return path;
+}
+
+// One second of the paper scenario in simulation, with its map: the controller has no
+// reference pose for the first frames (ref_valid 0, the reference at (0, 0)), then it has one.
+std::string sim_log() {
+  static const std::string path = [] {
+    const std::string p = temp_dir() + "/sim1s.hlog";
+    const auto r = run_cli("sim --quiet --max-time 1 --log " + p);
+    EXPECT_EQ(r.rc, 1) << r.out;  // stopped at --max-time, the task not done
+    return p;
+  }();
+  return path;
+}
+
+// A minute of the seeded synthetic inputs: long enough that the report has to decimate.
+std::string minute_log() {
+  static const std::string path = [] {
+    const std::string trace = temp_dir() + "/minute.trace";
+    auto r = run_cli("trace synth --frames 60000 --seed 1 -o " + trace);
+    EXPECT_EQ(r.rc, 0) << r.out;
+    const std::string p = temp_dir() + "/minute.hlog";
+    r = run_cli("replay " + trace + " --out " + p);
+    EXPECT_EQ(r.rc, 0) << r.out;
+    return p;
+  }();
+  return path;
+}
+
+std::string report_of(const std::string& log, const std::string& name) {
+  const std::string html = temp_dir() + "/" + name + ".html";
+  const auto r = run_cli("log report " + log + " -o " + html);
+  EXPECT_EQ(r.rc, 0) << r.out;
+  return read_text(html);
+}
+
+// One CSV column by its header name, as text.
+std::vector<std::string> csv_column(const std::string& csv, const std::string& name) {
+  std::vector<std::string> out;
+  std::size_t at = 0;
+  int want = -1;
+  while (at < csv.size()) {
+    const std::size_t nl = csv.find('\n', at);
+    const std::string line = csv.substr(at, nl - at);
+    at = nl == std::string::npos ? csv.size() : nl + 1;
+    std::vector<std::string> cells;
+    std::size_t c = 0;
+    for (std::size_t comma; (comma = line.find(',', c)) != std::string::npos; c = comma + 1) {
+      cells.push_back(line.substr(c, comma - c));
+    }
+    cells.push_back(line.substr(c));
+    if (want < 0) {
+      want = static_cast<int>(std::find(cells.begin(), cells.end(), name) - cells.begin());
+      if (want == static_cast<int>(cells.size())) return out;
+    } else if (want < static_cast<int>(cells.size())) {
+      out.push_back(cells[static_cast<std::size_t>(want)]);
+    }
+  }
+  return out;
+}
+
+// The page's <svg> with this id, "" if it has none.
+std::string figure(const std::string& page, const std::string& id) {
+  const std::size_t a = page.find("<svg id='" + id + "'");
+  if (a == std::string::npos) return "";
+  return page.substr(a, page.find("</svg>", a) + 6 - a);
+}
+
+struct Px {
+  double x, y;
+};
+
+// The points of the path whose attributes hold `attr` (e.g. "id='track-reference'").
+std::vector<Px> path_points(const std::string& svg, const std::string& attr) {
+  const std::size_t at = svg.find("<path " + attr);
+  const std::size_t a = svg.find(" d='", at);
+  if (at == std::string::npos || a == std::string::npos) {
+    ADD_FAILURE() << "no <path " << attr << "> with points";
+    return {};
+  }
+  std::string d = svg.substr(a + 4, svg.find('\'', a + 4) - a - 4);
+  std::replace(d.begin(), d.end(), 'M', ' ');
+  std::replace(d.begin(), d.end(), 'L', ' ');
+  std::vector<Px> pts;
+  std::istringstream in(d);
+  double x, y;
+  while (in >> x >> y) pts.push_back({x, y});
+  return pts;
+}
+
+// Where the map layer's transform puts a world point: cells = (world - origin) / resolution.
+struct MapView {
+  double a = 0, d = 0, e = 0, f = 0;  // matrix(a 0 0 d e f), cells to pixels
+  double origin_x = 0, origin_y = 0, resolution = 1;
+  Px pixel(double x_m, double y_m) const {
+    return {a * (x_m - origin_x) / resolution + e, d * (y_m - origin_y) / resolution + f};
+  }
+};
+
+MapView map_view(const std::string& page, const std::string& log) {
+  MapView v;
+  std::smatch m;
+  const std::string num = "([-0-9.]+)";
+  const std::regex matrix("<g id='map' transform='matrix\\(" + num + " 0 0 " + num + " " + num +
+                          " " + num + "\\)'");
+  if (!std::regex_search(page, m, matrix)) {
+    ADD_FAILURE() << "no map layer";
+    return v;
+  }
+  v.a = std::stod(m[1]), v.d = std::stod(m[2]), v.e = std::stod(m[3]), v.f = std::stod(m[4]);
+  const std::string dir = temp_dir() + "/map_view_csv";
+  EXPECT_EQ(run_cli("log csv " + log + " -o " + dir).rc, 0);
+  const std::string info = read_text(dir + "/map_info.csv");
+  v.origin_x = std::stod(csv_column(info, "origin_x_m").at(0));
+  v.origin_y = std::stod(csv_column(info, "origin_y_m").at(0));
+  v.resolution = std::stod(csv_column(info, "resolution_m").at(0));
+  return v;
+}
+
+// A copy of `log` whose cycle record calls ref_valid something else: a log from before the
+// column, as far as the report can tell.
+std::string without_ref_valid(const std::string& log) {
+  auto b = read_bytes(log);
+  const std::string from = "ref_valid", to = "ref_vqlid";
+  const auto it = std::search(b.begin(), b.end(), from.begin(), from.end());
+  EXPECT_NE(it, b.end()) << "no ref_valid in " << log;
+  if (it != b.end()) std::copy(to.begin(), to.end(), it);
+  EXPECT_EQ(std::search(b.begin(), b.end(), from.begin(), from.end()), b.end());
+  fix_block_crcs(b);
+  std::string p = log + ".old.hlog";
+  write_bytes(p, b);
+  return p;
 }
 
 class LogDownload : public ::testing::TestWithParam<TargetKind> {};
@@ -292,15 +462,186 @@ TEST(LogTools, ReportIsOneSelfContainedPageThatRendersInChromium) {
 #endif
 }
 
-// Rewrites every block CRC, so a deliberate change reads as a different record, not damage.
-void fix_block_crcs(std::vector<unsigned char>& b) {
-  std::size_t at = core::kLogHeaderSize;
-  while (at + core::kBlockOverhead <= b.size()) {
-    const std::size_t len = b[at + 6] | (b[at + 7] << 8);
-    const std::uint32_t c = core::crc32(b.data() + at + 2, 4 + 2 + len);
-    for (int i = 0; i < 4; ++i) b[at + 8 + len + i] = static_cast<unsigned char>(c >> (8 * i));
-    at += core::kBlockOverhead + len;
+TEST(LogTools, ReportShowsTheModeTimelineWithTheFirmwaresModeNames) {
+  const std::string page = report_of(forced_mode_log(), "forced");
+  const std::string tl = figure(page, "mode-timeline");
+  ASSERT_FALSE(tl.empty()) << "no mode timeline";
+  // Every mode the firmware has labels a row, in its order from the bottom (NAV) up.
+  std::vector<double> row_y;
+  for (const char* name : {"NAV", "ALIGN", "MANIP", "DROP", "RETURN"}) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_search(
+        tl, m, std::regex(std::string("<text class='yt' x='[0-9.]+' y='([0-9.]+)'>") + name + "<")))
+        << name << " labels no row";
+    row_y.push_back(std::stod(m[1]));
   }
+  EXPECT_TRUE(std::is_sorted(row_y.rbegin(), row_y.rend())) << "rows out of mode order";
+  // The spans: NAV, MANIP from the switch at frame 1000, DROP from the o key, NAV again from the
+  // switch at frame 3500.
+  std::vector<std::string> spans;
+  const std::regex span("<rect class='span'[^>]*><title>([A-Z]+) ([0-9.]+) s to ([0-9.]+) s");
+  for (auto it = std::sregex_iterator(tl.begin(), tl.end(), span); it != std::sregex_iterator();
+       ++it) {
+    spans.push_back((*it)[1].str() + " " + (*it)[2].str() + " " + (*it)[3].str());
+  }
+  ASSERT_EQ(spans.size(), 4u) << tl;
+  EXPECT_EQ(spans[0].substr(0, 4), "NAV ");
+  EXPECT_EQ(spans[1].substr(0, 6), "MANIP ");
+  EXPECT_EQ(spans[2].substr(0, 5), "DROP ");
+  EXPECT_EQ(spans[3].substr(0, 4), "NAV ");
+  EXPECT_NEAR(std::stod(spans[1].substr(6)), 1.0, 0.011) << spans[1];
+  EXPECT_NEAR(std::stod(spans[3].substr(4)), 3.5, 0.011) << spans[3];
+  // The time plots mark both changes; the mode changes and events are tables, with names.
+  const std::string pose = figure(page, "base-pose");
+  std::size_t markers = 0;
+  for (std::size_t at = 0; (at = pose.find("<line class='mm'", at)) != std::string::npos; ++at) {
+    ++markers;
+  }
+  EXPECT_EQ(markers, 3u * 3u) << "three mode-change markers in each of the three panels";
+  const std::size_t t0 = page.find("<table id='table-mode_change'>");
+  ASSERT_NE(t0, std::string::npos);
+  const std::string table = page.substr(t0, page.find("</table>", t0) - t0);
+  EXPECT_NE(table.find("<td>NAV &rarr; MANIP</td><td>maintenance switch to manipulation</td>"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(table.find("<td>DROP &rarr; NAV</td><td>maintenance switch to navigation</td>"),
+            std::string::npos)
+      << table;
+  EXPECT_NE(page.find("<td>maintenance mode switch (11)</td>"), std::string::npos);
+  EXPECT_NE(page.find("<table id='table-event'>"), std::string::npos);
+  EXPECT_EQ(page.find("<svg id='event-"), std::string::npos) << "events are not plotted";
+  EXPECT_EQ(page.find("<svg id='mode_change-"), std::string::npos);
+}
+
+TEST(LogTools, ReportGroupsTheCycleColumnsAndDropsNone) {
+  const std::string page = report_of(sim_log(), "groups");
+  auto paths_in = [&](const std::string& id) {
+    const std::string svg = figure(page, id);
+    EXPECT_FALSE(svg.empty()) << "no figure " << id;
+    std::vector<std::string> cols;
+    const std::regex col("<path class='s' data-col='([^']+)'");
+    for (auto it = std::sregex_iterator(svg.begin(), svg.end(), col); it != std::sregex_iterator();
+         ++it) {
+      cols.push_back((*it)[1]);
+    }
+    return cols;
+  };
+  using V = std::vector<std::string>;
+  EXPECT_EQ(paths_in("base-pose"),
+            (V{"base_x_m", "ref_x_m", "base_y_m", "ref_y_m", "base_yaw_rad", "ref_yaw_rad"}));
+  EXPECT_EQ(paths_in("speed-commands"),
+            (V{"v_x_cmd_mps", "v_gamma_cmd_radps", "steer_inner_cmd_rad"}));
+  EXPECT_EQ(paths_in("haptic-force"), (V{"F_fmr_x_N", "M_fmr_z_Nm"}));
+  EXPECT_EQ(paths_in("leader"), (V{"x_lra_m", "gamma_lra_rad"}));
+  V tau, q;
+  for (const char* arm : {"lra", "fra"}) {
+    for (int j = 0; j < 7; ++j) {
+      tau.push_back("tau_" + std::string(arm) + "_" + std::to_string(j) + "_Nm");
+      q.push_back("q_" + std::string(arm) + "_" + std::to_string(j) + "_rad");
+    }
+  }
+  EXPECT_EQ(paths_in("torques"), tau);
+  EXPECT_EQ(paths_in("joints"), q);
+  const std::string flags = figure(page, "flags");
+  for (const char* lane : {"obstacle_near", "marker_visible", "gripper_closed", "fault_flags"}) {
+    EXPECT_NE(flags.find(std::string("<g id='lane-") + lane + "'>"), std::string::npos) << lane;
+  }
+  // Every cycle column is drawn exactly once: in a group, the strip or the timeline.
+  const std::string dir = temp_dir() + "/csv_groups";
+  ASSERT_EQ(run_cli("log csv " + sim_log() + " -o " + dir).rc, 0);
+  const std::string cycle = read_text(dir + "/cycle.csv");
+  std::istringstream header(cycle.substr(0, cycle.find('\n')));
+  int columns = 0;
+  for (std::string c; std::getline(header, c, ',');) {
+    if (c == "frame" || c == "t_s") continue;
+    ++columns;
+    if (c == "mode") continue;  // the timeline
+    std::size_t n = 0;
+    for (const std::string& key : {"data-col='" + c + "'", "<g id='lane-" + c + "'>"}) {
+      for (std::size_t at = 0; (at = page.find(key, at)) != std::string::npos; ++at) ++n;
+    }
+    EXPECT_EQ(n, 1u) << c << " should be drawn once";
+  }
+  EXPECT_GT(columns, 40);
+}
+
+TEST(LogTools, ReportDrawsTheReferenceOnlyWhereRefValidIsSet) {
+  // The premise: the log has samples without a reference, at (0, 0), and samples with one.
+  const std::string dir = temp_dir() + "/csv_ref";
+  ASSERT_EQ(run_cli("log csv " + sim_log() + " -o " + dir).rc, 0);
+  const std::string cycle = read_text(dir + "/cycle.csv");
+  const auto valid = csv_column(cycle, "ref_valid");
+  const auto rx = csv_column(cycle, "ref_x_m"), ry = csv_column(cycle, "ref_y_m");
+  ASSERT_EQ(valid.size(), rx.size());
+  std::size_t invalid_at_zero = 0, n_valid = 0;
+  for (std::size_t i = 0; i < valid.size(); ++i) {
+    n_valid += valid[i] == "1";
+    invalid_at_zero += valid[i] == "0" && std::stod(rx[i]) == 0 && std::stod(ry[i]) == 0;
+  }
+  ASSERT_GT(invalid_at_zero, 0u);
+  ASSERT_GT(n_valid, 0u);
+
+  const std::string page = report_of(sim_log(), "ref_valid");
+  EXPECT_NE(page.find("where ref_valid is 1 (" + std::to_string(n_valid) + " of " +
+                      std::to_string(valid.size()) + " records)"),
+            std::string::npos);
+  const MapView view = map_view(page, sim_log());
+  const Px zero = view.pixel(0, 0);
+  const auto ref = path_points(figure(page, "map-plot"), "class='s' id='track-reference'");
+  ASSERT_FALSE(ref.empty()) << "the valid reference is drawn";
+  for (const Px& p : ref) {
+    EXPECT_GT(std::hypot(p.x - zero.x, p.y - zero.y), 3.0)
+        << "a reference point at (0, 0): " << p.x << ", " << p.y;
+  }
+  EXPECT_FALSE(path_points(figure(page, "map-plot"), "class='s' id='track-base'").empty());
+
+  // Without the column (older logs) every sample is drawn, (0, 0) too, and the renamed column
+  // is not lost: it gets a plot of its own.
+  const std::string old = report_of(without_ref_valid(sim_log()), "no_ref_valid");
+  EXPECT_NE(old.find("no ref_valid column: every reference sample is drawn"), std::string::npos);
+  const auto all = path_points(figure(old, "map-plot"), "class='s' id='track-reference'");
+  ASSERT_FALSE(all.empty());
+  EXPECT_NEAR(all.front().x, zero.x, 1.0);
+  EXPECT_NEAR(all.front().y, zero.y, 1.0);
+  EXPECT_NE(figure(old, "col-ref_vqlid").find("data-col='ref_vqlid'"), std::string::npos);
+}
+
+TEST(LogTools, ReportOfAMinuteStaysSmallAndKeepsOneSampleSpikes) {
+  const std::string page = report_of(minute_log(), "minute");
+  // One generic plot per column made this 0.92 MB; the page says how it decimates.
+  EXPECT_LT(page.size(), 500000u);
+  EXPECT_NE(page.find("decimated for drawing"), std::string::npos);
+  // The synthetic inputs drop v_x_cmd to its largest value (0) for one record every 5 s: each
+  // of those records still reaches the top of its line.
+  const std::string dir = temp_dir() + "/csv_minute";
+  ASSERT_EQ(run_cli("log csv " + minute_log() + " -o " + dir).rc, 0);
+  std::vector<double> v;
+  for (const auto& s : csv_column(read_text(dir + "/cycle.csv"), "v_x_cmd_mps")) {
+    v.push_back(std::stod(s));
+  }
+  ASSERT_GT(v.size(), 5000u);
+  const double top = *std::max_element(v.begin(), v.end());
+  std::size_t spikes = 0;
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    const bool alone = (i == 0 || v[i - 1] < top) && (i + 1 == v.size() || v[i + 1] < top);
+    if (v[i] == top) {
+      ASSERT_TRUE(alone) << "not a one-record spike at record " << i;
+      ++spikes;
+    }
+  }
+  ASSERT_GE(spikes, 10u);
+  auto pts = path_points(figure(page, "speed-commands"), "class='s' data-col='v_x_cmd_mps'");
+  ASSERT_FALSE(pts.empty());
+  double y_top = pts[0].y;
+  for (const Px& p : pts) y_top = std::min(y_top, p.y);
+  std::vector<double> xs;
+  for (const Px& p : pts) {
+    if (p.y <= y_top + 0.05) xs.push_back(p.x);
+  }
+  std::sort(xs.begin(), xs.end());
+  std::size_t tips = xs.empty() ? 0 : 1;
+  for (std::size_t i = 1; i < xs.size(); ++i) tips += xs[i] - xs[i - 1] > 3;
+  EXPECT_EQ(tips, spikes);
 }
 
 TEST(ReplayCompare, IdenticalLogsAndTheFirstDifferingField) {

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -430,6 +431,27 @@ TEST(MapLog, AnEmptyMapIsScannedInBoundedSlices) {
   const int cells = nav::kMaxGridWidth * nav::kMaxGridHeight;
   EXPECT_GE(m.frames, cells / (kMapCellsPerFrame + nav::kMaxGridWidth));
   EXPECT_LE(m.frames, cells / kMapCellsPerFrame + 1);
+}
+
+TEST(LogNames, FaultFlagsAreNamedBitByBit) {
+  char b[128];
+  EXPECT_STREQ(format_fault_flags(0, b, sizeof b), "none");
+  EXPECT_STREQ(format_fault_flags(kFaultLraStateLost | kFaultBaseStopped, b, sizeof b),
+               "LRA state lost, base stopped");
+  EXPECT_STREQ(format_fault_flags(1u << 9, b, sizeof b), "bit 9");
+  char tiny[8];
+  format_fault_flags(kFaultFraTorqueNonFinite, tiny, sizeof tiny);
+  EXPECT_STREQ(tiny, "FRA tor");  // truncated, still terminated
+}
+
+TEST(LogNames, EveryNotificationHasItsOwnName) {
+  std::set<std::string> names;
+  for (int n = 0; n <= static_cast<int>(Notification::kBaseRunning); ++n) {
+    const char* t = notification_name(static_cast<Notification>(n));
+    ASSERT_NE(t, nullptr) << n;
+    EXPECT_TRUE(names.insert(t).second) << t;
+  }
+  EXPECT_EQ(notification_name(static_cast<Notification>(200)), nullptr);
 }
 
 }  // namespace

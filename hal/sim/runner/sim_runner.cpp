@@ -316,10 +316,12 @@ SimSummary run_sim(const SimOptions& opt) {
       break;
     }
     if (paced) {
-      // Frame f starts f ms after the start, as on the target. A loop more than 20 ms behind
-      // (a loaded machine, a sanitizer build) drops the backlog instead of racing to catch up.
+      // Frame f starts f ms after the start, as on the target. Without a CAN bus, a loop more
+      // than 20 ms behind (a loaded machine, a sanitizer build) drops the backlog instead of
+      // racing to catch up. With one it catches up: the base on the bus runs in wall-clock time
+      // and the pose is integrated from its feedback at 1 ms per frame.
       std::uint64_t due = pace_start_ns + f * 1000000ull;
-      if (wall.now_ns() > due + 20000000ull) {
+      if (!bus && wall.now_ns() > due + 20000000ull) {
         pace_start_ns += wall.now_ns() - due;
         due = pace_start_ns + f * 1000000ull;
       }
