@@ -48,6 +48,7 @@ void print_summary(const hal::SimSummary& s, const hal::SimOptions& o, bool json
     std::printf(
         "{\"completed\": %s, \"nav_time_s\": %.3f, \"manip_time_s\": %.3f, \"dev_mae_x_m\": %.4f, "
         "\"dev_mae_y_m\": %.4f, \"path_dev_mae_m\": %.4f, \"path_dev_max_m\": %.4f, "
+        "\"plan_dev_mae_m\": %.4f, \"plan_dev_max_m\": %.4f, "
         "\"collisions\": %" PRIu64
         ", \"min_obstacle_dist_m\": %.3f, "
         "\"frames\": %" PRIu64
@@ -57,9 +58,10 @@ void print_summary(const hal::SimSummary& s, const hal::SimOptions& o, bool json
         "\"scenario\": \"%s\", \"condition\": \"%s\", \"seed\": %" PRIu64
         ", \"outcome\": \"%s\"}\n",
         s.completed ? "true" : "false", s.nav_time_s, s.manip_time_s, s.dev_mae_x_m, s.dev_mae_y_m,
-        s.path_dev_mae_m, s.path_dev_max_m, s.collisions, s.min_obstacle_dist_m, s.frames,
-        s.realtime_factor, s.worst_frame_us, s.late_wakeups, s.overruns, o.scenario.name.c_str(),
-        hal::condition_name(o.condition), o.seed, s.outcome.c_str());
+        s.path_dev_mae_m, s.path_dev_max_m, s.plan_dev_mae_m, s.plan_dev_max_m, s.collisions,
+        s.min_obstacle_dist_m, s.frames, s.realtime_factor, s.worst_frame_us, s.late_wakeups,
+        s.overruns, o.scenario.name.c_str(), hal::condition_name(o.condition), o.seed,
+        s.outcome.c_str());
     return;
   }
   std::printf("scenario %s, condition %s, seed %" PRIu64 "\n", o.scenario.name.c_str(),
@@ -71,6 +73,8 @@ void print_summary(const hal::SimSummary& s, const hal::SimOptions& o, bool json
               s.dev_mae_y_m);
   std::printf("  path deviation       mean %.3f m, max %.3f m (base track vs reference track)\n",
               s.path_dev_mae_m, s.path_dev_max_m);
+  std::printf("  plan deviation       mean %.3f m, max %.3f m (base track vs first global plan)\n",
+              s.plan_dev_mae_m, s.plan_dev_max_m);
   std::printf("  collisions           %" PRIu64 "\n", s.collisions);
   std::printf("  min obstacle dist    %.3f m\n", s.min_obstacle_dist_m);
   std::printf("  frames               %" PRIu64 " (%.1f s), real-time factor %.2f\n", s.frames,

@@ -40,6 +40,14 @@ TEST(SimMainJob, PaperScenarioCompletesTheWholeTask) {
   EXPECT_EQ(s.collisions, 0u) << "an arm touched the base, the stand or the other arm";
   EXPECT_LT(s.frames, 240000u);
   EXPECT_GE(s.mode_changes, 5u);  // NAV, ALIGN, MANIP, DROP, RETURN, NAV
+  // The deviations are measured and plausible: the base stays near the reference line it is
+  // pulled along (centimetres) and within a metre of the first global plan.
+  EXPECT_GT(s.path_dev_mae_m, 0.0);
+  EXPECT_LT(s.path_dev_mae_m, 0.05);
+  EXPECT_GE(s.path_dev_max_m, s.path_dev_mae_m);
+  EXPECT_GT(s.plan_dev_mae_m, 0.0);
+  EXPECT_LT(s.plan_dev_max_m, 1.0);
+  EXPECT_GE(s.plan_dev_max_m, s.plan_dev_mae_m);
 }
 
 // Every condition, several seeds: the task completes without a single collision.
@@ -81,6 +89,8 @@ TEST(SimMainJob, SameSeedGivesTheSameRun) {
   EXPECT_EQ(a.nav_time_s, b.nav_time_s);
   EXPECT_EQ(a.dev_mae_x_m, b.dev_mae_x_m);
   EXPECT_EQ(a.dev_mae_y_m, b.dev_mae_y_m);
+  EXPECT_EQ(a.path_dev_mae_m, b.path_dev_mae_m);
+  EXPECT_EQ(a.plan_dev_mae_m, b.plan_dev_mae_m);
   EXPECT_EQ(a.collisions, b.collisions);
   EXPECT_EQ(a.min_obstacle_dist_m, b.min_obstacle_dist_m);
 }

@@ -161,6 +161,24 @@ void path_deviation(const std::vector<TrackPoint>& base, const std::vector<Track
   mae_m = n ? sum / static_cast<double>(n) : 0.0;
 }
 
+// Distance of the base's track from the first global plan (the path the planner gave before
+// the operator drove any of it): how far the drive strayed from the planned route.
+void plan_deviation(const std::vector<TrackPoint>& base, const std::vector<TrackPoint>& plan,
+                    double& mae_m, double& max_m) {
+  mae_m = max_m = 0.0;
+  if (base.empty() || plan.size() < 2) return;
+  double sum = 0.0;
+  for (const TrackPoint& p : base) {
+    double best = 1e9;
+    for (std::size_t i = 0; i + 1 < plan.size(); ++i) {
+      best = std::min(best, segment_distance(plan[i], plan[i + 1], p.x_m, p.y_m));
+    }
+    sum += best;
+    max_m = std::max(max_m, best);
+  }
+  mae_m = sum / static_cast<double>(base.size());
+}
+
 }  // namespace
 
 const char* condition_name(SimCondition c) {
@@ -292,6 +310,7 @@ SimSummary run_sim(const SimOptions& opt) {
 
   std::deque<std::pair<bool, app::BasePose>> ref_history;  // at 100 Hz, for the deviation
   std::vector<TrackPoint> ref_track, base_track;           // at 100 Hz, for the path deviation
+  std::vector<TrackPoint> first_plan;                      // the first global path
   double dev_x_sum = 0.0, dev_y_sum = 0.0;
   std::uint64_t dev_n = 0;
   std::uint64_t nav_frames = 0, manip_frames = 0;
@@ -463,6 +482,9 @@ SimSummary run_sim(const SimOptions& opt) {
       const app::Telemetry& t = out->telemetry;
       ref_history.emplace_back(t.ref_valid && m == Mode::Nav, t.ref);
       if (t.ref_valid && m == Mode::Nav) ref_track.push_back({f / 10, t.ref.x_m, t.ref.y_m});
+      if (first_plan.empty() && ctl->planner().path().size() >= 2) {
+        for (const nav::Point2& q : ctl->planner().path()) first_plan.push_back({0, q.x_m, q.y_m});
+      }
       if (m == Mode::Nav && std::fabs(base_speed) > 0.05) {
         base_track.push_back({f / 10, nb.x_m, nb.y_m});
       }
@@ -522,6 +544,7 @@ SimSummary run_sim(const SimOptions& opt) {
   sum.nav_time_s = static_cast<double>(nav_frames) / 1000.0;
   sum.manip_time_s = static_cast<double>(manip_frames) / 1000.0;
   path_deviation(base_track, ref_track, sum.path_dev_mae_m, sum.path_dev_max_m);
+  plan_deviation(base_track, first_plan, sum.plan_dev_mae_m, sum.plan_dev_max_m);
   sum.dev_mae_x_m = dev_n ? dev_x_sum / static_cast<double>(dev_n) : 0.0;
   sum.dev_mae_y_m = dev_n ? dev_y_sum / static_cast<double>(dev_n) : 0.0;
   sum.collisions = plant->collision_count() + base_collisions;

@@ -47,6 +47,9 @@ struct SimSummary {
   // leaving the reference line, independent of lagging along it.
   double path_dev_mae_m = 0.0;
   double path_dev_max_m = 0.0;
+  // Distance of the base's track from the first global plan (the route before any driving).
+  double plan_dev_mae_m = 0.0;
+  double plan_dev_max_m = 0.0;
   std::uint64_t collisions = 0;
   double min_obstacle_dist_m = 0.0;
   std::uint64_t frames = 0;
