@@ -63,10 +63,16 @@ void Controller::set_goal(const nav::Pose2& pregrasp_base_pose) {
 }
 
 bool Controller::describe_log(core::LogRecordWriter& w) const {
-  return w.write_format(cycle_format()) && w.write_format(param_change_format()) &&
-         w.write_format(event_format()) && w.write_format(mode_format()) &&
-         w.write_format(map_info_format()) && w.write_format(map_run_format()) &&
-         w.write_param_snapshot(params_);
+  if (!(w.write_format(cycle_format()) && w.write_format(param_change_format()) &&
+        w.write_format(event_format()) && w.write_format(mode_format()) &&
+        w.write_format(map_info_format()) && w.write_format(map_run_format()))) {
+    return false;
+  }
+  // The snapshot in records of kSnapshotParamsPerRecord parameters: each fits a block.
+  for (std::size_t i = 0; i < core::kParamCount; i += kSnapshotParamsPerRecord) {
+    if (!w.write_param_snapshot(params_, i, kSnapshotParamsPerRecord)) return false;
+  }
+  return true;
 }
 
 bool Controller::moving(const CycleInput& in) const {

@@ -35,6 +35,9 @@ class Controller {
 
   // Writes the format records and the parameter snapshot that open a log file.
   bool describe_log(core::LogRecordWriter& w) const;
+  // Room describe_log needs: several blocks' worth (the writer spreads its records over blocks).
+  static constexpr std::size_t kLogDescriptionBytes = 8 * core::kMaxBlockPayload;
+  static constexpr std::size_t kSnapshotParamsPerRecord = 32;
 
   core::Executive& executive() { return exec_; }
   const core::Executive& executive() const { return exec_; }

@@ -53,12 +53,19 @@ bool LogRecordWriter::write_format(const LogFormat& f) {
 }
 
 bool LogRecordWriter::write_param_snapshot(const ParamStore& params) {
+  return write_param_snapshot(params, 0, kParamCount);
+}
+
+bool LogRecordWriter::write_param_snapshot(const ParamStore& params, std::size_t first,
+                                           std::size_t count) {
+  if (first > kParamCount) first = kParamCount;
+  if (count > kParamCount - first) count = kParamCount - first;
   ByteWriter w(buf_ + len_, cap_ - len_);
   w.u8(static_cast<std::uint8_t>(RecordKind::Params));
   w.u8(0);
   w.u16(0);
-  w.u16(static_cast<std::uint16_t>(kParamCount));
-  for (std::size_t i = 0; i < kParamCount; ++i) {
+  w.u16(static_cast<std::uint16_t>(count));
+  for (std::size_t i = first; i < first + count; ++i) {
     w.u16(kParamTable[i].id);
     w.str(kParamTable[i].name);
     w.f64(params.value_at(i));

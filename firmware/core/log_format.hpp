@@ -7,9 +7,9 @@
 //   record := u8 kind u8 msg_id u16 body_len body
 //
 // kinds: 'F' format (msg name, then per field: name, unit, type), 'P' parameter snapshot
-// (id, name, value per parameter), 'D' data (u64 frame, then the fields in format order),
-// 'X' dropout (u64 first_frame, u32 frames whose records were lost). A data record never appears
-// before its format.
+// (u16 n, then id, name, value per parameter; the snapshot may span several 'P' records), 'D' data
+// (u64 frame, then the fields in format order), 'X' dropout (u64 first_frame, u32 frames whose
+// records were lost). A data record never appears before its format.
 #include <cstddef>
 #include <cstdint>
 
@@ -56,6 +56,9 @@ class LogRecordWriter {
   bool write_format(const LogFormat& f);
   // One 'P' record with every parameter's id, name and current value.
   bool write_param_snapshot(const ParamStore& params);
+  // One 'P' record with `count` parameters from table index `first` (a long table is written
+  // as several records, each small enough for a block; readers append them).
+  bool write_param_snapshot(const ParamStore& params, std::size_t first, std::size_t count);
   bool write_dropout(std::uint64_t first_frame, std::uint32_t lost);
 
   // A data record: fields are written in format order with the typed helpers.

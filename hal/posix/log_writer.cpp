@@ -3,6 +3,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cstring>
+#include <string>
+#include <vector>
 
 #include "firmware/core/log_format.hpp"
 
@@ -19,12 +21,24 @@ std::string LogFileWriter::open(const std::string& path, const app::Controller& 
   const std::size_t n = core::encode_log_header(build_id, hdr, sizeof hdr);
   if (std::fwrite(hdr, 1, n, file_) != n) return "cannot write log header to '" + path + "'";
   bytes_written_ += n;
-  std::uint8_t desc[core::kMaxBlockPayload];
-  core::LogRecordWriter w(desc, sizeof desc);
-  if (!controller.describe_log(w)) return "log description does not fit in one block";
-  if (!append_records(desc, w.size()) || !flush_block()) {
-    return "cannot write to log '" + path + "'";
+  // The description spans blocks record by record (no record is split across two).
+  std::vector<std::uint8_t> desc(app::Controller::kLogDescriptionBytes);
+  core::LogRecordWriter w(desc.data(), desc.size());
+  if (!controller.describe_log(w)) {
+    return "the log description (formats and parameter snapshot) needs more than " +
+           std::to_string(desc.size()) + " bytes";
   }
+  for (std::size_t at = 0; at + core::kRecordHeaderSize <= w.size();) {
+    const std::size_t len =
+        core::kRecordHeaderSize + (desc[at + 2] | static_cast<std::size_t>(desc[at + 3]) << 8);
+    if (len > core::kMaxBlockPayload) {
+      return "a log description record of " + std::to_string(len) +
+             " bytes does not fit in a block of " + std::to_string(core::kMaxBlockPayload);
+    }
+    if (!append_records(desc.data() + at, len)) return "cannot write to log '" + path + "'";
+    at += len;
+  }
+  if (!flush_block()) return "cannot write to log '" + path + "'";
   return {};
 }
 

@@ -8,7 +8,9 @@
 #include <vector>
 
 #include "firmware/app/controller.hpp"
+#include "firmware/core/byte_codec.hpp"
 #include "firmware/core/log_reader.hpp"
+#include "firmware/core/params.hpp"
 #include "hal/posix/log_writer.hpp"
 #include "hal/posix/rt_runner.hpp"
 #include "hal/replay/replay_runner.hpp"
@@ -102,6 +104,47 @@ TEST(LogFileWriter, OfflineRunWritesEveryRecordAndDecodesCleanly) {
   EXPECT_EQ(s.status, core::LogStatus::kEnd);
   EXPECT_GE(s.data, 200);  // a cycle record every 10 frames, plus events
   EXPECT_EQ(s.dropouts, 0);
+  std::remove(path.c_str());
+}
+
+TEST(LogFileWriter, TheDescriptionCarriesEveryParameterOnceInRecordsThatFitABlock) {
+  const std::string path = temp_path("description.hlog");
+  auto ctl = std::make_unique<app::Controller>();
+  LogFileWriter log;
+  ASSERT_EQ(log.open(path, *ctl, 7), "");
+  ASSERT_EQ(log.close(), "");
+  const auto bytes = read_file(path);
+  core::LogReader rd(bytes.data(), bytes.size());
+  core::LogHeader h;
+  ASSERT_TRUE(rd.read_header(h));
+  core::LogRecordView r;
+  std::vector<int> seen(core::kParamCount, 0);
+  int snapshot_records = 0;
+  while (rd.next(r)) {
+    if (r.kind != core::RecordKind::Params) continue;
+    ++snapshot_records;
+    EXPECT_LE(r.body_len + core::kRecordHeaderSize, core::kMaxBlockPayload);
+    core::ByteReader b(r.body, r.body_len);
+    const std::size_t n = b.u16();
+    for (std::size_t i = 0; i < n; ++i) {
+      const std::uint16_t id = b.u16();
+      char name[256];
+      ASSERT_TRUE(b.str(name, sizeof name));
+      const double v = b.f64();
+      ASSERT_TRUE(b.ok());
+      const std::size_t at = core::param_index(id);
+      ASSERT_LT(at, core::kParamCount) << id;
+      EXPECT_STREQ(name, core::kParamTable[at].name);
+      EXPECT_EQ(v, core::kParamTable[at].def);
+      ++seen[at];
+    }
+  }
+  EXPECT_EQ(rd.status(), core::LogStatus::kEnd);
+  const std::size_t per = app::Controller::kSnapshotParamsPerRecord;
+  EXPECT_EQ(snapshot_records, static_cast<int>((core::kParamCount + per - 1) / per));
+  for (std::size_t i = 0; i < core::kParamCount; ++i) {
+    EXPECT_EQ(seen[i], 1) << core::kParamTable[i].name;
+  }
   std::remove(path.c_str());
 }
 

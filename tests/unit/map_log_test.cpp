@@ -30,9 +30,9 @@ struct Record {
 class LogDecoder {
  public:
   explicit LogDecoder(const Controller& ctl) {
-    std::vector<std::uint8_t> buf(core::kMaxBlockPayload);
+    std::vector<std::uint8_t> buf(Controller::kLogDescriptionBytes);
     core::LogRecordWriter w(buf.data(), buf.size());
-    EXPECT_TRUE(ctl.describe_log(w)) << "the log description must fit in one block";
+    EXPECT_TRUE(ctl.describe_log(w)) << "the log description must fit its buffer";
     for (const auto& r : records_of(buf.data(), w.size())) {
       if (r.kind != core::RecordKind::Format) continue;
       core::ParsedFormat pf;
