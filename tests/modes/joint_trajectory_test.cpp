@@ -40,7 +40,9 @@ TEST(JointTrajectory, StaysWithinVelocityAccelerationAndJerkLimits) {
       EXPECT_LE(std::fabs(dq[i]), lim.dq_max_radps[i] * 1.0001);
       const double acc = (dq[i] - dq_prev[i]) / 0.001;
       EXPECT_LE(std::fabs(acc), lim.ddq_max_radps2[i] * 1.01);
-      if (f > 1) EXPECT_LE(std::fabs((acc - acc_prev[i]) / 0.001), lim.dddq_max_radps3[i] * 1.05);
+      if (f > 1) {
+        EXPECT_LE(std::fabs((acc - acc_prev[i]) / 0.001), lim.dddq_max_radps3[i] * 1.05);
+      }
       acc_prev[i] = acc;
       dq_prev[i] = dq[i];
     }

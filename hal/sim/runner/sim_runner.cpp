@@ -416,9 +416,9 @@ SimSummary run_sim(const SimOptions& opt) {
     if (debug && f % 2000 == 0 && ctl->mode() != Mode::Nav) {
       std::fprintf(stderr,
                    "t %.1f %s tcp (%.3f %.3f %.3f) obj (%.3f %.3f %.3f) held %d grip %.3f\n",
-                   f / 1000.0, modes::mode_name(ctl->mode()), view.fra_tcp.x(), view.fra_tcp.y(),
-                   view.fra_tcp.z(), view.object.x(), view.object.y(), view.object.z(),
-                   view.object_held ? 1 : 0, plant->gripper_width_m());
+                   static_cast<double>(f) / 1000.0, modes::mode_name(ctl->mode()), view.fra_tcp.x(),
+                   view.fra_tcp.y(), view.fra_tcp.z(), view.object.x(), view.object.y(),
+                   view.object.z(), view.object_held ? 1 : 0, plant->gripper_width_m());
     }
     ci.keys = act.keys;
 
@@ -459,8 +459,8 @@ SimSummary run_sim(const SimOptions& opt) {
     const Mode m = ctl->mode();
     if (m != last_mode) {
       if (debug) {
-        std::fprintf(stderr, "t %.3f mode %s -> %s\n", f / 1000.0, modes::mode_name(last_mode),
-                     modes::mode_name(m));
+        std::fprintf(stderr, "t %.3f mode %s -> %s\n", static_cast<double>(f) / 1000.0,
+                     modes::mode_name(last_mode), modes::mode_name(m));
       }
       ++sum.mode_changes;
       if (m == Mode::Drop) dropped_once = true;
@@ -473,8 +473,8 @@ SimSummary run_sim(const SimOptions& opt) {
     if (touching && !base_touching) {
       ++base_collisions;
       if (debug) {
-        std::fprintf(stderr, "base collision at t %.2f (%.2f, %.2f, %.1f deg)\n", f / 1000.0,
-                     nb.x_m, nb.y_m, nb.yaw_rad * 180 / kPi);
+        std::fprintf(stderr, "base collision at t %.2f (%.2f, %.2f, %.1f deg)\n",
+                     static_cast<double>(f) / 1000.0, nb.x_m, nb.y_m, nb.yaw_rad * 180 / kPi);
       }
     }
     base_touching = touching;

@@ -77,7 +77,9 @@ struct Side {
   template <std::size_t K>
   void send_all(const core::FixedVector<core::CanFrame, K>& tx, bool record) {
     for (const auto& f : tx) {
-      if (!drop_tx) EXPECT_TRUE(bus.send(f)) << "send of 0x" << std::hex << f.id;
+      if (!drop_tx) {
+        EXPECT_TRUE(bus.send(f)) << "send of 0x" << std::hex << f.id;
+      }
       if (record && !drop_tx) sent.push_back(f);
     }
   }
@@ -121,7 +123,9 @@ void expect_stream_matches(const std::vector<CandumpFrame>& dumped,
       1000.0 * (dumped.back().t_s - dumped.front().t_s) / static_cast<double>(dumped.size() - 1);
   std::printf("  candump: %zu 0x111 frames, mean period %.2f ms%s\n", dumped.size(), mean_ms,
               kept_real_time ? "" : " (not asserted: the guest did not keep 1 kHz)");
-  if (kept_real_time) EXPECT_NEAR(mean_ms, 20.0, 1.0);
+  if (kept_real_time) {
+    EXPECT_NEAR(mean_ms, 20.0, 1.0);
+  }
 }
 
 class HunterOverVcan : public ::testing::Test {
@@ -231,7 +235,9 @@ TEST_F(HunterOverVcan, SupervisorRecoversTheBaseFromHostCommunicationLossStandby
     core::FixedVector<core::CanFrame, sim::HunterEmulator::kMaxTxPerStep> emu_tx;
     emu.step(robot.rx, robot.n_rx, emu_tx);
     robot.send_all(emu_tx, false);
-    if (k == 999) ASSERT_EQ(sup.status().state, base::BaseState::kRunning);
+    if (k == 999) {
+      ASSERT_EQ(sup.status().state, base::BaseState::kRunning);
+    }
     if (emu.control_mode() == base::kModeStandby && k > 1000) went_standby = true;
     pace.wait();
   }
