@@ -65,7 +65,8 @@ void Controller::set_goal(const nav::Pose2& pregrasp_base_pose) {
 bool Controller::describe_log(core::LogRecordWriter& w) const {
   if (!(w.write_format(cycle_format()) && w.write_format(param_change_format()) &&
         w.write_format(event_format()) && w.write_format(mode_format()) &&
-        w.write_format(map_info_format()) && w.write_format(map_run_format()))) {
+        w.write_format(map_info_format()) && w.write_format(map_run_format()) &&
+        w.write_format(obstacle_run_format()))) {
     return false;
   }
   // The snapshot in records of kSnapshotParamsPerRecord parameters: each fits a block.
@@ -248,6 +249,7 @@ void Controller::run_log(const CycleInput& in, CycleOutput& out, core::LogRecord
   // records left and never crowds one out.
   static_assert(kTaskLog + 1 == kTaskCount, "the log task must be the last in the table");
   map_log_.write(log, exec_.frame(), kMaxLogBytes - log.size());
+  obstacle_log_.write(log, exec_.frame(), kMaxLogBytes - log.size(), planner_.costmap());
 }
 
 }  // namespace harmoni::app

@@ -109,6 +109,7 @@ class Controller {
 
   base::BaseSupervisor base_;
   nav::NavPlanner planner_;
+  ObstacleLog obstacle_log_;  // the costmap's lidar layer, a pass every kObstaclePassFrames
   MapLog map_log_;  // the map and goal as given, written into the log after set_map/set_goal
   std::uint32_t nav_config_changes_ = ~0u;
   std::uint32_t base_config_changes_ = ~0u;  // param change count the base config was built at

@@ -88,6 +88,16 @@ constexpr FieldDesc kMapRunFields[] = {
 constexpr core::LogFormat kMapRunFormat{kLogMapRun, "map_run", kMapRunFields,
                                         sizeof(kMapRunFields) / sizeof(kMapRunFields[0])};
 
+constexpr FieldDesc kObstacleRunFields[] = {
+    {"pass", "", FieldType::U32},
+    {"cy", "cell", FieldType::U32},
+    {"cx0", "cell", FieldType::U32},
+    {"length", "cells", FieldType::U32},
+};
+constexpr core::LogFormat kObstacleRunFormat{
+    kLogObstacleRun, "obstacle_run", kObstacleRunFields,
+    sizeof(kObstacleRunFields) / sizeof(kObstacleRunFields[0])};
+
 // A data record's size from its fields, so the record sizes in the header cannot drift.
 constexpr std::size_t field_bytes(FieldType t) {
   switch (t) {
@@ -108,6 +118,8 @@ constexpr std::size_t data_record_bytes(const FieldDesc (&fields)[N]) {
 }
 static_assert(data_record_bytes(kMapInfoFields) == kMapInfoRecordBytes, "map_info size drifted");
 static_assert(data_record_bytes(kMapRunFields) == kMapRunRecordBytes, "map_run size drifted");
+static_assert(data_record_bytes(kObstacleRunFields) == kObstacleRunRecordBytes,
+              "obstacle_run size drifted");
 
 }  // namespace
 
@@ -117,6 +129,7 @@ const core::LogFormat& event_format() { return kEventFormat; }
 const core::LogFormat& mode_format() { return kModeFormat; }
 const core::LogFormat& map_info_format() { return kMapInfoFormat; }
 const core::LogFormat& map_run_format() { return kMapRunFormat; }
+const core::LogFormat& obstacle_run_format() { return kObstacleRunFormat; }
 
 void log_cycle(core::LogRecordWriter& log, std::uint64_t frame, const CycleInput& in,
                const CycleOutput& out) {
@@ -198,6 +211,50 @@ void log_map_run(core::LogRecordWriter& log, std::uint64_t frame, int cy, int cx
   log.u32(static_cast<std::uint32_t>(length));
   log.u8(value);
   log.end();
+}
+
+void log_obstacle_run(core::LogRecordWriter& log, std::uint64_t frame, std::uint32_t pass, int cy,
+                      int cx0, int length) {
+  log.begin_data(kObstacleRunFormat, frame);
+  log.u32(pass);
+  log.u32(static_cast<std::uint32_t>(cy));
+  log.u32(static_cast<std::uint32_t>(cx0));
+  log.u32(static_cast<std::uint32_t>(length));
+  log.end();
+}
+
+void ObstacleLog::write(core::LogRecordWriter& log, std::uint64_t frame, std::size_t room_bytes,
+                        const nav::Costmap& costmap) {
+  if (!costmap.has_map()) return;
+  if (!active_) {
+    if (frame < next_pass_frame_) return;
+    active_ = true;
+    ++pass_;
+    cx_ = 0;
+    cy_ = 0;
+    next_pass_frame_ = frame + kObstaclePassFrames;
+  }
+  const nav::GridGeometry& g = costmap.geometry();
+  int runs = 0;
+  int cells = 0;
+  while (cy_ < g.height && runs < kMapRunsPerFrame && cells < kMapCellsPerFrame) {
+    const bool marked = costmap.obstacle_marked(cx_, cy_);
+    int end = cx_ + 1;
+    while (end < g.width && costmap.obstacle_marked(end, cy_) == marked) ++end;
+    if (marked) {
+      if (room_bytes < kObstacleRunRecordBytes) return;  // this run leads the next frame
+      log_obstacle_run(log, frame, pass_, cy_, cx_, end - cx_);
+      room_bytes -= kObstacleRunRecordBytes;
+      ++runs;
+    }
+    cells += end - cx_;
+    cx_ = end;
+    if (cx_ == g.width) {
+      cx_ = 0;
+      ++cy_;
+    }
+  }
+  if (cy_ == g.height) active_ = false;
 }
 
 void MapLog::set_map(const nav::OccupancyGrid& map) {

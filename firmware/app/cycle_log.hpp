@@ -7,6 +7,7 @@
 
 #include "firmware/app/cycle_io.hpp"
 #include "firmware/core/log_format.hpp"
+#include "firmware/nav/costmap.hpp"
 #include "firmware/nav/nav_types.hpp"
 
 namespace harmoni::app {
@@ -19,6 +20,7 @@ enum LogMsg : std::uint8_t {
   kLogMode = 4,
   kLogMapInfo = 5,
   kLogMapRun = 6,
+  kLogObstacleRun = 7,
 };
 
 const core::LogFormat& cycle_format();
@@ -27,11 +29,13 @@ const core::LogFormat& event_format();
 const core::LogFormat& mode_format();
 const core::LogFormat& map_info_format();
 const core::LogFormat& map_run_format();
+const core::LogFormat& obstacle_run_format();
 
 // Whole records, what a writer must have room for: header, frame, then the fields (map_info:
 // 2 u32 and 6 f64; map_run: 3 u32 and a u8).
 inline constexpr std::size_t kMapInfoRecordBytes = core::kRecordHeaderSize + 8 + 56;
 inline constexpr std::size_t kMapRunRecordBytes = core::kRecordHeaderSize + 8 + 13;
+inline constexpr std::size_t kObstacleRunRecordBytes = core::kRecordHeaderSize + 8 + 16;
 
 // The cycle record: the columns of cycle.csv (issue 8).
 void log_cycle(core::LogRecordWriter& log, std::uint64_t frame, const CycleInput& in,
@@ -48,6 +52,10 @@ void log_map_info(core::LogRecordWriter& log, std::uint64_t frame, const nav::Gr
 // Cells cx0 .. cx0 + length - 1 of row cy all hold `value` (never kOccFree).
 void log_map_run(core::LogRecordWriter& log, std::uint64_t frame, int cy, int cx0, int length,
                  std::uint8_t value);
+
+// Cells cx0 .. cx0 + length - 1 of row cy were marked by the lidar in pass `pass`.
+void log_obstacle_run(core::LogRecordWriter& log, std::uint64_t frame, std::uint32_t pass, int cy,
+                      int cx0, int length);
 
 // At most this many map_run records per frame, and about this many cells scanned (one row
 // more at most), so the map costs fixed work per frame however dense it is.
@@ -77,6 +85,29 @@ class MapLog {
   bool pending_ = false;
   bool info_written_ = false;
   int cx_ = 0;  // the next cell to scan
+  int cy_ = 0;
+};
+
+// The costmap's lidar layer (the cells the lidar marked as obstacles), written into the log in
+// passes: a pass starts at kObstacleFirstPassFrame and then every kObstaclePassFrames frames
+// while the costmap has a map, and writes
+// the marked runs row by row with the map's per-frame bounds, in the room the frame's other
+// records left. A reader shows what the robot saw, e.g. the union of the passes.
+inline constexpr std::uint64_t kObstaclePassFrames = 5000;
+inline constexpr std::uint64_t kObstacleFirstPassFrame = 1000;  // after the first scans
+
+class ObstacleLog {
+ public:
+  void write(core::LogRecordWriter& log, std::uint64_t frame, std::size_t room_bytes,
+             const nav::Costmap& costmap);
+  std::uint32_t passes() const { return pass_; }
+  bool active() const { return active_; }
+
+ private:
+  bool active_ = false;
+  std::uint32_t pass_ = 0;
+  std::uint64_t next_pass_frame_ = kObstacleFirstPassFrame;
+  int cx_ = 0;
   int cy_ = 0;
 };
 

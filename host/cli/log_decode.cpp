@@ -1,5 +1,6 @@
 #include "host/cli/log_decode.hpp"
 
+#include <algorithm>
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
@@ -151,6 +152,43 @@ bool find_map(const Decoded& d, LogMap& m) {
     m.runs.push_back(x);
     m.last_frame = std::max(m.last_frame, r.frame);
   }
+  // What the lidar saw: the union of every pass, one cell once.
+  const core::ParsedFormat* obs = find_format(d, "obstacle_run");
+  if (obs == nullptr) return true;
+  const int op = field_index(*obs, "pass"), ocy = field_index(*obs, "cy");
+  const int ocx = field_index(*obs, "cx0"), ol = field_index(*obs, "length");
+  if (op < 0 || ocy < 0 || ocx < 0 || ol < 0) return true;
+  std::vector<char> cell(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height), 0);
+  std::vector<int> passes;
+  for (const Row& r : rows_of(d, *obs)) {
+    if (r.frame < last.frame) continue;  // seen on an earlier map
+    int cy = 0, cx0 = 0, len = 0, pass = 0;
+    if (!cell_number(at(r, ocy), cy) || !cell_number(at(r, ocx), cx0) ||
+        !cell_number(at(r, ol), len) || !cell_number(at(r, op), pass) || cy >= m.height ||
+        len == 0 || cx0 + len > m.width) {
+      ++m.bad_runs;
+      continue;
+    }
+    if (std::find(passes.begin(), passes.end(), pass) == passes.end()) passes.push_back(pass);
+    for (int cx = cx0; cx < cx0 + len; ++cx) {
+      cell[static_cast<std::size_t>(cy) * static_cast<std::size_t>(m.width) +
+           static_cast<std::size_t>(cx)] = 1;
+    }
+  }
+  m.seen_passes = static_cast<std::uint32_t>(passes.size());
+  for (int cy = 0; cy < m.height; ++cy) {
+    const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(m.width);
+    for (int cx = 0; cx < m.width;) {
+      if (cell[row + static_cast<std::size_t>(cx)] == 0) {
+        ++cx;
+        continue;
+      }
+      int end = cx + 1;
+      while (end < m.width && cell[row + static_cast<std::size_t>(end)] != 0) ++end;
+      m.seen.push_back({cy, cx, end - cx, 1});
+      cx = end;
+    }
+  }
   return true;
 }
 
@@ -168,6 +206,12 @@ std::string map_summary(const LogMap& m) {
     s += b;
   } else {
     s += ", no goal";
+  }
+  if (m.seen_passes > 0) {
+    std::size_t cells = 0;
+    for (const LogMap::Run& r : m.seen) cells += static_cast<std::size_t>(r.length);
+    s += "; the lidar marked " + std::to_string(cells) + " cells in " +
+         std::to_string(m.seen_passes) + " passes";
   }
   if (m.bad_runs > 0) s += ", " + std::to_string(m.bad_runs) + " runs outside the map skipped";
   return s;

@@ -618,6 +618,7 @@ std::vector<CellRect> merge_runs(std::vector<LogMap::Run> runs) {
 
 constexpr const char* kOccupiedFill = "#3a3a3a";
 constexpr const char* kUnknownFill = "#b4b4b4";
+constexpr const char* kSeenFill = "#d62728";
 constexpr const char* kGoalColor = "#2ca02c";
 
 struct Track {
@@ -688,6 +689,19 @@ std::string map_plot(const std::string& title, const std::vector<Track>& tracks,
     o += "</g>";
     legend.emplace_back("occupied", kOccupiedFill);
     legend.emplace_back("unknown", kUnknownFill);
+    if (!map->seen.empty()) {
+      // Over the map: every cell the lidar marked in any pass (the obstacles the robot saw,
+      // the ones the map does not know included).
+      o +=
+          fmt("<g id='seen' transform='matrix(%.6f 0 0 %.6f %.3f %.3f)' "
+              "shape-rendering='crispEdges' fill='%s' fill-opacity='0.75'>",
+              sx, -sy, px(map->origin_x_m), py(map->origin_y_m), kSeenFill);
+      for (const CellRect& r : merge_runs(map->seen)) {
+        o += fmt("<rect x='%d' y='%d' width='%d' height='%d'/>", r.cx, r.cy, r.w, r.h);
+      }
+      o += "</g>";
+      legend.emplace_back("seen by the lidar", kSeenFill);
+    }
     if (map->has_goal()) {
       const double gx = px(map->goal_x_m), gy = py(map->goal_y_m);
       const double yaw = std::isfinite(map->goal_yaw_rad) ? map->goal_yaw_rad : 0.0;

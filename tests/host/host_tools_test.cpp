@@ -117,12 +117,13 @@ std::string forced_mode_log() {
   return path;
 }
 
-// One second of the paper scenario in simulation, with its map: the controller has no
-// reference pose for the first frames (ref_valid 0, the reference at (0, 0)), then it has one.
+// 1.5 s of the paper scenario in simulation, with its map: the controller has no reference pose
+// for the first frames (ref_valid 0, the reference at (0, 0)), then it has one; the lidar layer's
+// first pass (at 1 s) is in the log.
 std::string sim_log() {
   static const std::string path = [] {
     const std::string p = temp_dir() + "/sim1s.hlog";
-    const auto r = run_cli("sim --quiet --max-time 1 --log " + p);
+    const auto r = run_cli("sim --quiet --max-time 1.5 --log " + p);
     EXPECT_EQ(r.rc, 1) << r.out;  // stopped at --max-time, the task not done
     return p;
   }();
@@ -660,6 +661,24 @@ TEST(ReplayCompare, IdenticalLogsAndTheFirstDifferingField) {
   EXPECT_NE(r.out.find("first difference: frame "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(", message "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find(", field "), std::string::npos) << r.out;
+}
+
+TEST(LogTools, ReportDrawsWhatTheLidarSawOverTheMap) {
+  // The paper room's walls and boxes are within the lidar's range from the start pose.
+  auto r = run_cli("log info " + sim_log());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("obstacle_run"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("in 1 passes"), std::string::npos) << r.out;
+  const std::string page = report_of(sim_log(), "seen");
+  const std::size_t g = page.find("<g id='seen'");
+  ASSERT_NE(g, std::string::npos);
+  const std::size_t end = page.find("</g>", g);
+  std::size_t rects = 0;
+  for (std::size_t at = page.find("<rect", g); at < end; at = page.find("<rect", at + 1)) ++rects;
+  EXPECT_GT(rects, 5u);
+  EXPECT_NE(page.find("seen by the lidar"), std::string::npos);
+  // A log without lidar passes (the committed trace has no map) has no such layer.
+  EXPECT_EQ(report_of(replay_log(), "seen_none").find("<g id='seen'"), std::string::npos);
 }
 
 }  // namespace

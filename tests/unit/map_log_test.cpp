@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "firmware/app/controller.hpp"
+#include "firmware/core/byte_codec.hpp"
 #include "firmware/core/log_reader.hpp"
 #include "firmware/modes/poses.hpp"
 
@@ -452,6 +453,72 @@ TEST(LogNames, EveryNotificationHasItsOwnName) {
     EXPECT_TRUE(names.insert(t).second) << t;
   }
   EXPECT_EQ(notification_name(static_cast<Notification>(200)), nullptr);
+}
+
+// The lidar layer's log: one pass writes exactly the marked cells, in bounded slices, never
+// before kObstacleFirstPassFrame, and the next pass comes kObstaclePassFrames later.
+TEST(ObstacleLog, APassWritesExactlyTheCellsTheLidarMarkedInBoundedSlices) {
+  auto map = std::make_unique<nav::OccupancyGrid>();
+  map->geometry.resolution_m = 0.05;
+  map->geometry.width = 160;
+  map->geometry.height = 100;
+  for (int cy = 0; cy < 100; ++cy) {
+    for (int cx = 0; cx < 160; ++cx) map->set(cx, cy, nav::kOccFree);
+  }
+  auto cm = std::make_unique<nav::Costmap>();
+  cm->configure(nav::NavConfig{}, 0.375);
+  ASSERT_EQ(cm->set_static_map(*map), nullptr);
+  nav::WorkBudget b{1000000000};
+  cm->step(b);
+  nav::LidarRanges ranges{};
+  for (int i = 0; i < 60; ++i) ranges[static_cast<std::size_t>(i)] = 1.5f;
+  for (int i = 170; i < 200; ++i) ranges[static_cast<std::size_t>(i)] = 2.0f;
+  cm->start_scan(ranges, nav::Pose2{4.0, 2.5, 0.3});
+  b.remaining = 1000000000;
+  cm->step(b);
+  ASSERT_FALSE(cm->busy());
+  std::set<std::pair<int, int>> marked, logged;
+  for (int cy = 0; cy < 100; ++cy) {
+    for (int cx = 0; cx < 160; ++cx) {
+      if (cm->obstacle_marked(cx, cy)) marked.insert({cx, cy});
+    }
+  }
+  ASSERT_GT(marked.size(), 20u);
+
+  ObstacleLog ol;
+  std::set<std::uint32_t> passes;
+  auto run_frame = [&](std::uint64_t frame) {
+    std::uint8_t buf[kMaxLogBytes];
+    core::LogRecordWriter w(buf, sizeof buf);
+    ol.write(w, frame, sizeof buf, *cm);
+    EXPECT_EQ(w.dropped(), 0u);
+    int runs = 0;
+    for (std::size_t at = 0; at + core::kRecordHeaderSize <= w.size(); ++runs) {
+      const std::size_t len = static_cast<std::size_t>(buf[at + 2] | (buf[at + 3] << 8));
+      EXPECT_EQ(core::kRecordHeaderSize + len, kObstacleRunRecordBytes);
+      EXPECT_EQ(buf[at + 1], kLogObstacleRun);
+      core::ByteReader r(buf + at + core::kRecordHeaderSize, len);
+      EXPECT_EQ(r.u64(), frame);
+      passes.insert(r.u32());
+      const int cy = static_cast<int>(r.u32()), cx0 = static_cast<int>(r.u32());
+      const int n = static_cast<int>(r.u32());
+      for (int cx = cx0; cx < cx0 + n; ++cx) EXPECT_TRUE(logged.insert({cx, cy}).second);
+      at += core::kRecordHeaderSize + len;
+    }
+    EXPECT_LE(runs, kMapRunsPerFrame);
+    return w.size();
+  };
+  for (std::uint64_t f = 0; f < kObstacleFirstPassFrame; ++f) ASSERT_EQ(run_frame(f), 0u);
+  std::uint64_t f = kObstacleFirstPassFrame;
+  for (; ol.active() || f == kObstacleFirstPassFrame; ++f) run_frame(f);
+  EXPECT_EQ(logged, marked);
+  EXPECT_EQ(passes, std::set<std::uint32_t>{1});
+  EXPECT_LT(f - kObstacleFirstPassFrame, 10u);  // 16,000 cells in slices of about 4096
+  for (; f < kObstacleFirstPassFrame + kObstaclePassFrames; ++f) ASSERT_EQ(run_frame(f), 0u);
+  logged.clear();
+  for (bool first = true; ol.active() || first; ++f, first = false) run_frame(f);
+  EXPECT_EQ(logged, marked);
+  EXPECT_EQ(ol.passes(), 2u);
 }
 
 }  // namespace
