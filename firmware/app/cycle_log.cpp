@@ -230,31 +230,17 @@ void ObstacleLog::write(core::LogRecordWriter& log, std::uint64_t frame, std::si
     if (frame < next_pass_frame_) return;
     active_ = true;
     ++pass_;
-    cx_ = 0;
-    cy_ = 0;
+    scan_.restart();
     next_pass_frame_ = frame + kObstaclePassFrames;
   }
   const nav::GridGeometry& g = costmap.geometry();
-  int runs = 0;
-  int cells = 0;
-  while (cy_ < g.height && runs < kMapRunsPerFrame && cells < kMapCellsPerFrame) {
-    const bool marked = costmap.obstacle_marked(cx_, cy_);
-    int end = cx_ + 1;
-    while (end < g.width && costmap.obstacle_marked(end, cy_) == marked) ++end;
-    if (marked) {
-      if (room_bytes < kObstacleRunRecordBytes) return;  // this run leads the next frame
-      log_obstacle_run(log, frame, pass_, cy_, cx_, end - cx_);
-      room_bytes -= kObstacleRunRecordBytes;
-      ++runs;
-    }
-    cells += end - cx_;
-    cx_ = end;
-    if (cx_ == g.width) {
-      cx_ = 0;
-      ++cy_;
-    }
-  }
-  if (cy_ == g.height) active_ = false;
+  scan_.step(
+      g.width, g.height, 0, kObstacleRunRecordBytes, room_bytes,
+      [&](int cx, int cy) { return static_cast<std::uint8_t>(costmap.obstacle_marked(cx, cy)); },
+      [&](int cy, int cx0, int length, std::uint8_t) {
+        log_obstacle_run(log, frame, pass_, cy, cx0, length);
+      });
+  if (scan_.done(g.height)) active_ = false;
 }
 
 void MapLog::set_map(const nav::OccupancyGrid& map) {
@@ -272,8 +258,7 @@ void MapLog::set_goal(const nav::Pose2& goal) {
 void MapLog::restart() {
   pending_ = has_map_;
   info_written_ = false;
-  cx_ = 0;
-  cy_ = 0;
+  scan_.restart();
 }
 
 void MapLog::write(core::LogRecordWriter& log, std::uint64_t frame, std::size_t room_bytes) {
@@ -285,26 +270,13 @@ void MapLog::write(core::LogRecordWriter& log, std::uint64_t frame, std::size_t 
     room_bytes -= kMapInfoRecordBytes;
     info_written_ = true;
   }
-  int runs = 0;
-  int cells = 0;
-  while (cy_ < g.height && runs < kMapRunsPerFrame && cells < kMapCellsPerFrame) {
-    const std::uint8_t v = map_.at(cx_, cy_);
-    int end = cx_ + 1;
-    while (end < g.width && map_.at(end, cy_) == v) ++end;
-    if (v != nav::kOccFree) {
-      if (room_bytes < kMapRunRecordBytes) return;  // this run leads the next frame
-      log_map_run(log, frame, cy_, cx_, end - cx_, v);
-      room_bytes -= kMapRunRecordBytes;
-      ++runs;
-    }
-    cells += end - cx_;
-    cx_ = end;
-    if (cx_ == g.width) {
-      cx_ = 0;
-      ++cy_;
-    }
-  }
-  if (cy_ == g.height) pending_ = false;
+  scan_.step(
+      g.width, g.height, nav::kOccFree, kMapRunRecordBytes, room_bytes,
+      [&](int cx, int cy) { return map_.at(cx, cy); },
+      [&](int cy, int cx0, int length, std::uint8_t v) {
+        log_map_run(log, frame, cy, cx0, length, v);
+      });
+  if (scan_.done(g.height)) pending_ = false;
 }
 
 const char* notification_name(Notification n) {

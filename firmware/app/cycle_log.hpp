@@ -62,6 +62,48 @@ void log_obstacle_run(core::LogRecordWriter& log, std::uint64_t frame, std::uint
 inline constexpr int kMapRunsPerFrame = 32;
 inline constexpr int kMapCellsPerFrame = 4096;
 
+// A resumable row-major scan of a grid into runs of equal cells, bottom row first, with the
+// per-frame bounds above: at most kMapRunsPerFrame runs written and about kMapCellsPerFrame
+// cells scanned per call. Runs whose value is `skip` are passed over; each written run needs
+// `record_bytes` of the room left, and a run that does not fit leads the next call.
+class GridRunScan {
+ public:
+  void restart() {
+    cx_ = 0;
+    cy_ = 0;
+  }
+  bool done(int height) const { return cy_ >= height; }
+
+  // value(cx, cy) -> std::uint8_t; emit(cy, cx0, length, value) writes one record.
+  template <typename Value, typename Emit>
+  void step(int width, int height, std::uint8_t skip, std::size_t record_bytes,
+            std::size_t room_bytes, Value&& value, Emit&& emit) {
+    int runs = 0;
+    int cells = 0;
+    while (cy_ < height && runs < kMapRunsPerFrame && cells < kMapCellsPerFrame) {
+      const std::uint8_t v = value(cx_, cy_);
+      int end = cx_ + 1;
+      while (end < width && value(end, cy_) == v) ++end;
+      if (v != skip) {
+        if (room_bytes < record_bytes) return;
+        emit(cy_, cx_, end - cx_, v);
+        room_bytes -= record_bytes;
+        ++runs;
+      }
+      cells += end - cx_;
+      cx_ = end;
+      if (cx_ == width) {
+        cx_ = 0;
+        ++cy_;
+      }
+    }
+  }
+
+ private:
+  int cx_ = 0;  // the next cell to scan
+  int cy_ = 0;
+};
+
 // The static map the controller was given, written into the log as one map_info record and
 // then its non-free runs row by row, bottom row first, in the frames after set_map(). Free
 // cells are not written. A new map or goal starts the map over with a new map_info record, so
@@ -84,8 +126,7 @@ class MapLog {
   nav::Pose2 goal_{};
   bool pending_ = false;
   bool info_written_ = false;
-  int cx_ = 0;  // the next cell to scan
-  int cy_ = 0;
+  GridRunScan scan_;
 };
 
 // The costmap's lidar layer (the cells the lidar marked as obstacles), written into the log in
@@ -107,8 +148,7 @@ class ObstacleLog {
   bool active_ = false;
   std::uint32_t pass_ = 0;
   std::uint64_t next_pass_frame_ = kObstacleFirstPassFrame;
-  int cx_ = 0;
-  int cy_ = 0;
+  GridRunScan scan_;
 };
 
 }  // namespace harmoni::app
