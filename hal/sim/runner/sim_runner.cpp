@@ -135,22 +135,22 @@ double segment_distance(const TrackPoint& a, const TrackPoint& b, double x, doub
   return std::hypot(x - (a.x_m + t * dx), y - (a.y_m + t * dy));
 }
 
-// Spatial deviation of the base's track from the reference track (the DWA poses the base was
-// pulled towards): for each base sample, the distance to the nearest reference segment recorded
-// within 3 s of it. Unlike the pose-vs-pose error, a base that follows the reference line late
-// scores zero; only leaving the line counts.
-void path_deviation(const std::vector<TrackPoint>& base, const std::vector<TrackPoint>& ref,
-                    double& mae_m, double& max_m) {
-  constexpr std::uint64_t kWindow = 300;
+// Mean and largest distance from each base sample to the nearest segment of `ref`: segments join
+// consecutive samples (k at most 2 apart; a gap has none) and, with window > 0, were recorded
+// within `window` samples of the base sample. Base samples with no such segment are skipped.
+void track_deviation(const std::vector<TrackPoint>& base, const std::vector<TrackPoint>& ref,
+                     std::uint64_t window, double& mae_m, double& max_m) {
   mae_m = max_m = 0.0;
   if (base.empty() || ref.size() < 2) return;
   double sum = 0.0;
   std::size_t n = 0, lo = 0;
   for (const TrackPoint& p : base) {
-    while (lo + 1 < ref.size() && ref[lo + 1].k + kWindow < p.k) ++lo;
+    if (window > 0) {
+      while (lo + 1 < ref.size() && ref[lo + 1].k + window < p.k) ++lo;
+    }
     double best = 1e9;
-    for (std::size_t i = lo; i + 1 < ref.size() && ref[i].k <= p.k + kWindow; ++i) {
-      if (ref[i + 1].k - ref[i].k > 2) continue;  // a gap in the reference: no segment
+    for (std::size_t i = lo; i + 1 < ref.size() && (window == 0 || ref[i].k <= p.k + window); ++i) {
+      if (ref[i + 1].k - ref[i].k > 2) continue;
       best = std::min(best, segment_distance(ref[i], ref[i + 1], p.x_m, p.y_m));
     }
     if (best >= 1e9) continue;
@@ -159,24 +159,6 @@ void path_deviation(const std::vector<TrackPoint>& base, const std::vector<Track
     ++n;
   }
   mae_m = n ? sum / static_cast<double>(n) : 0.0;
-}
-
-// Distance of the base's track from the first global plan (the path the planner gave before
-// the operator drove any of it): how far the drive strayed from the planned route.
-void plan_deviation(const std::vector<TrackPoint>& base, const std::vector<TrackPoint>& plan,
-                    double& mae_m, double& max_m) {
-  mae_m = max_m = 0.0;
-  if (base.empty() || plan.size() < 2) return;
-  double sum = 0.0;
-  for (const TrackPoint& p : base) {
-    double best = 1e9;
-    for (std::size_t i = 0; i + 1 < plan.size(); ++i) {
-      best = std::min(best, segment_distance(plan[i], plan[i + 1], p.x_m, p.y_m));
-    }
-    sum += best;
-    max_m = std::max(max_m, best);
-  }
-  mae_m = sum / static_cast<double>(base.size());
 }
 
 }  // namespace
@@ -543,8 +525,11 @@ SimSummary run_sim(const SimOptions& opt) {
   sum.frames = f;
   sum.nav_time_s = static_cast<double>(nav_frames) / 1000.0;
   sum.manip_time_s = static_cast<double>(manip_frames) / 1000.0;
-  path_deviation(base_track, ref_track, sum.path_dev_mae_m, sum.path_dev_max_m);
-  plan_deviation(base_track, first_plan, sum.plan_dev_mae_m, sum.plan_dev_max_m);
+  // Path deviation: against the reference track, within 3 s (a base that follows the line late
+  // scores zero; only leaving it counts). Plan deviation: against the first global plan (the
+  // route before any driving; its points all carry k = 0, so every segment counts).
+  track_deviation(base_track, ref_track, 300, sum.path_dev_mae_m, sum.path_dev_max_m);
+  track_deviation(base_track, first_plan, 0, sum.plan_dev_mae_m, sum.plan_dev_max_m);
   sum.dev_mae_x_m = dev_n ? dev_x_sum / static_cast<double>(dev_n) : 0.0;
   sum.dev_mae_y_m = dev_n ? dev_y_sum / static_cast<double>(dev_n) : 0.0;
   sum.collisions = plant->collision_count() + base_collisions;
