@@ -54,13 +54,6 @@ struct SyntheticOptions {
   double linger_s = 0.0;
 };
 
-bool parse_seconds(const char* s, double& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(s, &end);
-  return errno == 0 && end != s && *end == '\0' && out > 0.0 && out <= 86400.0;
-}
-
 void print_setup(const harmoni::hal::RtSetup& s) {
   for (const auto& w : s.warnings) std::fprintf(stderr, "harmoni-fw: warning: %s\n", w.c_str());
 }
@@ -109,14 +102,7 @@ int synthetic(double seconds, const SyntheticOptions& opt) {
   harmoni::hal::MonotonicClock clock;
   ctl->executive().set_timing_hook(&clock);
 
-  const harmoni::hal::LinkSay say = [](const char* kind, const std::string& line) {
-    if (std::string(kind) == "warning") {
-      std::fprintf(stderr, "harmoni-fw: warning: %s\n", line.c_str());
-    } else {
-      std::printf("%s\n", line.c_str());
-      std::fflush(stdout);
-    }
-  };
+  const harmoni::hal::LinkSay say = harmoni::hal::print_say("harmoni-fw", stdout);
   harmoni::hal::TargetLink link;
   std::string err = link.load({opt.link, opt.key_path, opt.params_path, opt.log_path}, say);
   if (!err.empty()) {
@@ -216,7 +202,7 @@ int main(int argc, char** argv) {
       (a == "--link" ? opt.link : a == "--key" ? opt.key_path : opt.params_path) = argv[++i];
       synthetic_only = true;
     } else if (a == "--linger" && has_val) {
-      if (!parse_seconds(argv[++i], opt.linger_s)) {
+      if (!harmoni::hal::parse_duration_s(argv[++i], opt.linger_s)) {
         std::fprintf(stderr, "harmoni-fw: --linger needs seconds (0 < s <= 86400), got '%s'\n",
                      argv[i]);
         return 2;
@@ -237,13 +223,9 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "harmoni-fw: --link, --key, --params and --linger go with --synthetic\n");
     return 2;
   }
-  if (!opt.key_path.empty() && opt.link.empty()) {
-    std::fprintf(stderr, "harmoni-fw: --key is the host link's key: give --link ADDR:PORT too\n");
-    return 2;
-  }
   if (mode == "--replay") return replay(mode_arg, log_path);
   if (mode == "--jitter-test" || mode == "--synthetic") {
-    if (!parse_seconds(mode_arg.c_str(), seconds)) {
+    if (!harmoni::hal::parse_duration_s(mode_arg.c_str(), seconds)) {
       std::fprintf(stderr,
                    "harmoni-fw: %s needs a duration in seconds (0 < s <= 86400), got '%s'\n",
                    mode.c_str(), mode_arg.c_str());

@@ -1,8 +1,11 @@
 #include "hal/posix/link_setup.hpp"
 
+#include <cerrno>
 #include <chrono>
 #include <cinttypes>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <thread>
 #include <vector>
 
@@ -11,15 +14,32 @@
 
 namespace harmoni::hal {
 
+LinkSay print_say(const char* program, std::FILE* info) {
+  return [program, info](const char* kind, const std::string& line) {
+    if (std::strcmp(kind, "warning") == 0) {
+      std::fprintf(stderr, "%s: warning: %s\n", program, line.c_str());
+    } else {
+      std::fprintf(info, "%s\n", line.c_str());
+      std::fflush(info);
+    }
+  };
+}
+
+bool parse_duration_s(const char* text, double& seconds) {
+  char* end = nullptr;
+  errno = 0;
+  seconds = std::strtod(text, &end);
+  return errno == 0 && end != text && *end == '\0' && seconds > 0.0 && seconds <= 86400.0;
+}
+
 std::string TargetLink::load(const LinkOptions& opt, const LinkSay& say) {
   opt_ = opt;
   if (!opt.key_path.empty() && opt.link.empty()) {
     return "--key is the host link's key: give --link ADDR:PORT too";
   }
   if (!opt.link.empty()) {
-    std::string addr, err;
-    std::uint16_t port = 0;
-    if (!link::parse_endpoint(opt.link, addr, port, err)) return "--link: " + err;
+    std::string err;
+    if (!link::parse_endpoint(opt.link, addr_, port_, err)) return "--link: " + err;
   }
   if (!opt.key_path.empty()) {
     const std::string err = key_.load(opt.key_path);
@@ -78,21 +98,20 @@ std::string TargetLink::apply_params(
 std::string TargetLink::open(const app::Controller& ctl, const LinkSay& say) {
   if (opt_.link.empty()) return {};
   HostLinkConfig lc;
-  std::string err;
-  if (!link::parse_endpoint(opt_.link, lc.addr, lc.port, err)) return "--link: " + err;
+  lc.addr = addr_;
+  lc.port = port_;
   lc.key = key_.valid() ? &key_ : nullptr;
   lc.log_path = opt_.log_path;
   lc.param_path = opt_.params_path;
   lc.param_writer.resume(params_);
   lc.build_id = build_id();
-  const std::string addr = lc.addr;
   server_ = std::make_unique<HostLinkServer>();
-  err = server_->open(std::move(lc), ctl);
+  const std::string err = server_->open(std::move(lc), ctl);
   if (!err.empty()) {
     server_.reset();
     return err;
   }
-  say("info", "host link on " + addr + ":" + std::to_string(server_->port()) +
+  say("info", "host link on " + addr_ + ":" + std::to_string(server_->port()) +
                   (key_.valid() ? "" : " (no --key: read-only)"));
   server_->start_thread();
   return {};

@@ -2,6 +2,8 @@
 // What harmoni-fw and `harmoni sim` share around the host link: the key file, the persisted
 // parameter file applied through the firmware's own commit path, and the server itself. Both
 // binaries run the same Controller; only the world behind it differs (DESIGN §4).
+#include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <memory>
 #include <string>
@@ -22,6 +24,12 @@ struct LinkOptions {
 
 // A line for the operator: kind "warning" or "info".
 using LinkSay = std::function<void(const char* kind, const std::string& line)>;
+// Warnings to stderr as "PROGRAM: warning: LINE", info lines to `info` (flushed: tests and
+// scripts wait for "host link on ADDR:PORT").
+LinkSay print_say(const char* program, std::FILE* info);
+
+// A command-line duration such as --linger: seconds, 0 < s <= 86400.
+bool parse_duration_s(const char* text, double& seconds);
 
 class TargetLink {
  public:
@@ -52,6 +60,8 @@ class TargetLink {
 
  private:
   LinkOptions opt_;
+  std::string addr_;  // --link, parsed by load()
+  std::uint16_t port_ = 0;
   LinkKey key_;
   ParamFileLoad params_;
   std::unique_ptr<HostLinkServer> server_;

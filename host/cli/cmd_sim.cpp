@@ -16,13 +16,6 @@ namespace {
 volatile std::sig_atomic_t g_sim_stop = 0;
 void on_sim_signal(int) { g_sim_stop = 1; }
 
-bool parse_seconds(const char* v, double& out) {
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtod(v, &end);
-  return errno == 0 && end != v && *end == '\0' && out > 0.0 && out <= 86400.0;
-}
-
 constexpr const char* kUsage =
     "usage: harmoni sim [--scenario NAME|FILE] [--condition haptic|no-haptic|distraction]\n"
     "                   [--seed N] [--log FILE] [--trace FILE] [--base-can IFACE] [--json]\n"
@@ -160,13 +153,13 @@ int cmd_sim(int argc, char** argv) {
       ++i;
     } else if (a == "--linger" && v) {
       ++i;
-      if (!parse_seconds(v, opt.linger_s)) {
+      if (!hal::parse_duration_s(v, opt.linger_s)) {
         std::fprintf(stderr, "harmoni sim: --linger needs seconds (0 < s <= 86400), got '%s'\n", v);
         return 2;
       }
     } else if (a == "--max-time" && v) {
       ++i;
-      if (!parse_seconds(v, max_time_s)) {
+      if (!hal::parse_duration_s(v, max_time_s)) {
         std::fprintf(stderr, "harmoni sim: --max-time needs seconds (0 < s <= 86400), got '%s'\n",
                      v);
         return 2;
@@ -205,14 +198,7 @@ int cmd_sim(int argc, char** argv) {
   }
   if (max_time_s > 0.0) opt.scenario.time_limit_s = max_time_s;
   opt.realtime = realtime == 1 || (realtime == -1 && !opt.link.link.empty());
-  opt.say = [json](const char* kind, const std::string& line) {
-    if (std::string(kind) == "warning") {
-      std::fprintf(stderr, "harmoni sim: warning: %s\n", line.c_str());
-    } else {
-      std::fprintf(json ? stderr : stdout, "%s\n", line.c_str());
-      std::fflush(json ? stderr : stdout);
-    }
-  };
+  opt.say = hal::print_say("harmoni sim", json ? stderr : stdout);  // --json: stdout is JSON
   g_sim_stop = 0;
   std::signal(SIGINT, on_sim_signal);
   std::signal(SIGTERM, on_sim_signal);
