@@ -412,14 +412,7 @@ void HostLinkServer::Impl::on_status(const link::FrameView& f, const sockaddr_in
   // than one frame, so it comes in pages, like the parameter list.
   core::ByteReader r(f.payload, f.payload_len);
   const std::size_t start = f.payload_len >= 2 ? r.u16() : 0;
-  struct Entry {
-    std::string name;
-    link::StatusKind kind;
-    std::uint64_t u;
-    double d;
-    std::string text;
-  };
-  std::vector<Entry> all;
+  std::vector<link::StatusEntry> all;
   auto u64 = [&](const std::string& name, std::uint64_t v) {
     all.push_back({name, link::StatusKind::kU64, v, 0.0, {}});
   };
@@ -480,22 +473,9 @@ void HostLinkServer::Impl::on_status(const link::FrameView& f, const sockaddr_in
   w.u16(static_cast<std::uint16_t>(start));
   w.u8(0);  // patched below
   std::size_t n = 0;
-  std::size_t used = w.size();
   for (std::size_t i = start; i < all.size() && n < 255; ++i) {
-    const Entry& e = all[i];
-    const std::size_t need =
-        1 + e.name.size() + 1 + (e.kind == link::StatusKind::kText ? 1 + e.text.size() : 8);
-    if (used + need > sizeof p) break;
-    w.str(e.name.c_str());
-    w.u8(static_cast<std::uint8_t>(e.kind));
-    if (e.kind == link::StatusKind::kU64) {
-      w.u64(e.u);
-    } else if (e.kind == link::StatusKind::kF64) {
-      w.f64(e.d);
-    } else {
-      w.str(e.text.c_str());
-    }
-    used = w.size();
+    if (w.size() + link::status_entry_size(all[i]) > sizeof p) break;
+    link::encode_status_entry(w, all[i]);
     ++n;
   }
   p[4] = static_cast<std::uint8_t>(n);

@@ -217,21 +217,9 @@ std::string HostLinkClient::status(std::vector<StatusEntry>& out) {
     if (!rd.ok() || start != out.size() || (n == 0 && out.size() < total)) {
       return "malformed status answer from " + endpoint_;
     }
-    for (std::size_t i = 0; i < n && rd.ok(); ++i) {
+    for (std::size_t i = 0; i < n; ++i) {
       StatusEntry s;
-      char name[256];
-      rd.str(name, sizeof name);
-      s.name = name;
-      s.kind = static_cast<link::StatusKind>(rd.u8());
-      if (s.kind == link::StatusKind::kU64) {
-        s.u = rd.u64();
-      } else if (s.kind == link::StatusKind::kF64) {
-        s.f = rd.f64();
-      } else {
-        char t[256];
-        rd.str(t, sizeof t);
-        s.text = t;
-      }
+      if (!link::decode_status_entry(rd, s)) break;
       out.push_back(s);
     }
     if (!rd.ok()) return "malformed status answer from " + endpoint_;

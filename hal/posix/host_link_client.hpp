@@ -29,13 +29,7 @@ struct HelloInfo {
   bool has_key = false;
 };
 
-struct StatusEntry {
-  std::string name;
-  link::StatusKind kind = link::StatusKind::kU64;
-  std::uint64_t u = 0;
-  double f = 0.0;
-  std::string text;
-};
+using StatusEntry = link::StatusEntry;
 
 struct ParamSetReply {
   std::uint32_t commit_id = 0;

@@ -126,6 +126,39 @@ bool decode_error(const FrameView& f, ErrorCode& code, std::string& message) {
   return true;
 }
 
+std::size_t status_entry_size(const StatusEntry& e) {
+  return 1 + e.name.size() + 1 + (e.kind == StatusKind::kText ? 1 + e.text.size() : 8);
+}
+
+void encode_status_entry(core::ByteWriter& w, const StatusEntry& e) {
+  w.str(e.name.c_str());
+  w.u8(static_cast<std::uint8_t>(e.kind));
+  if (e.kind == StatusKind::kU64) {
+    w.u64(e.u);
+  } else if (e.kind == StatusKind::kF64) {
+    w.f64(e.f);
+  } else {
+    w.str(e.text.c_str());
+  }
+}
+
+bool decode_status_entry(core::ByteReader& r, StatusEntry& e) {
+  char name[256];
+  r.str(name, sizeof name);
+  e.name = name;
+  e.kind = static_cast<StatusKind>(r.u8());
+  if (e.kind == StatusKind::kU64) {
+    e.u = r.u64();
+  } else if (e.kind == StatusKind::kF64) {
+    e.f = r.f64();
+  } else {
+    char t[256];
+    r.str(t, sizeof t);
+    e.text = t;
+  }
+  return r.ok();
+}
+
 bool parse_endpoint(const std::string& s, std::string& addr, std::uint16_t& port,
                     std::string& error) {
   const std::size_t colon = s.rfind(':');

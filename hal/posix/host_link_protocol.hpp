@@ -124,6 +124,19 @@ bool decode_error(const FrameView& f, ErrorCode& code, std::string& message);
 // controller grows without a protocol change.
 enum class StatusKind : std::uint8_t { kU64 = 0, kF64 = 1, kText = 2 };
 
+// One status entry: a name and a value of its kind.
+struct StatusEntry {
+  std::string name;
+  StatusKind kind = StatusKind::kU64;
+  std::uint64_t u = 0;
+  double f = 0.0;
+  std::string text;
+};
+// Its encoded size, and the entry in and out of a status answer (str name, u8 kind, value).
+std::size_t status_entry_size(const StatusEntry& e);
+void encode_status_entry(core::ByteWriter& w, const StatusEntry& e);
+bool decode_status_entry(core::ByteReader& r, StatusEntry& e);
+
 // "ADDR:PORT", ":PORT" or "PORT" (address defaults to 127.0.0.1). IPv4 only.
 bool parse_endpoint(const std::string& s, std::string& addr, std::uint16_t& port,
                     std::string& error);
