@@ -20,8 +20,12 @@ if(HARMONI_BUILD_HOST)
       HARMONI_CHROMIUM="${HARMONI_CHROMIUM}")
   endif()
   add_dependencies(harmoni_host_e2e_tests harmoni-fw harmoni)
+  # The host-link load test counts overruns, so it runs alone: no other ctest job shares the two
+  # cores with it.
   gtest_discover_tests(harmoni_host_e2e_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
-    PROPERTIES TIMEOUT 60)
+    TEST_FILTER "-*TwoThousandStatusRequests*" PROPERTIES TIMEOUT 60)
+  gtest_discover_tests(harmoni_host_e2e_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
+    TEST_FILTER "*TwoThousandStatusRequests*" PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
 endif()
 
 # libFuzzer build of tests/fuzz/fuzz_log_reader.cpp with clang (not part of `all`):
