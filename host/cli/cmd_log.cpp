@@ -93,9 +93,23 @@ int log_info(const std::string& path) {
   std::printf("  parameter snapshot: %zu parameters, %d differ from this build's defaults\n",
               d.params.size(), changed);
   std::uint64_t lost = 0;
-  for (const auto& x : d.dropouts) lost += x.second;
+  for (const auto& x : d.dropouts) lost += x.lost;
   std::printf("  blocks %zu, dropouts %zu (%" PRIu64 " frames of records lost)\n", d.blocks,
               d.dropouts.size(), lost);
+  constexpr std::size_t kListed = 10;
+  for (std::size_t i = 0; i < d.dropouts.size() && i < kListed; ++i) {
+    const Dropout& x = d.dropouts[i];
+    std::printf("    from frame %" PRIu64 ": %u frames lost their records, ", x.first, x.lost);
+    if (x.resume != Dropout::kNoResume) {
+      std::printf("logging resumed at frame %" PRIu64 "\n", x.resume);
+    } else {
+      std::printf("no record after it\n");
+    }
+  }
+  if (d.dropouts.size() > kListed) {
+    std::printf("    ... %zu more in dropouts.csv (harmoni log csv)\n",
+                d.dropouts.size() - kListed);
+  }
   if (d.bad_records > 0) {
     std::printf("  %" PRIu64 " data records did not match their format and were skipped\n",
                 d.bad_records);
@@ -155,8 +169,13 @@ int log_csv(const std::string& path, const std::string& dir) {
     ++files;
   }
   if (std::FILE* f = std::fopen((dir + "/dropouts.csv").c_str(), "w")) {
-    std::fprintf(f, "first_frame,frames_lost\n");
-    for (const auto& [first, n] : d.dropouts) std::fprintf(f, "%" PRIu64 ",%u\n", first, n);
+    // resume_frame: the frame whose records came next (empty when none did).
+    std::fprintf(f, "first_frame,frames_lost,resume_frame\n");
+    for (const auto& x : d.dropouts) {
+      std::fprintf(f, "%" PRIu64 ",%u,", x.first, x.lost);
+      if (x.resume != Dropout::kNoResume) std::fprintf(f, "%" PRIu64, x.resume);
+      std::fprintf(f, "\n");
+    }
     std::fclose(f);
     ++files;
   }

@@ -59,11 +59,15 @@ std::string decode(const std::string& path, Decoded& d) {
       for (std::uint8_t i = 0; i < it->second.n_fields; ++i) {
         row.v.push_back(read_field(b, it->second.fields[i].type));
       }
+      for (auto it2 = d.dropouts.rbegin();
+           it2 != d.dropouts.rend() && it2->resume == Dropout::kNoResume; ++it2) {
+        it2->resume = row.frame;
+      }
       d.rows[r.msg_id].push_back(std::move(row));
     } else if (r.kind == core::RecordKind::Dropout) {
       std::uint64_t first = 0;
       std::uint32_t lost = 0;
-      if (core::parse_dropout(r, first, lost)) d.dropouts.emplace_back(first, lost);
+      if (core::parse_dropout(r, first, lost)) d.dropouts.push_back(Dropout{first, lost});
     } else if (r.kind == core::RecordKind::Params) {
       core::ByteReader b(r.body, r.body_len);
       const std::size_t n = b.u16();

@@ -22,13 +22,23 @@ struct Row {
   std::vector<double> v;
 };
 
+// A dropout record: from `first` on, `lost` frames lost their records (frames without records
+// are not counted); logging resumed with the records of frame `resume`, the next data record in
+// the file (kNoResume when none follows).
+struct Dropout {
+  static constexpr std::uint64_t kNoResume = UINT64_MAX;
+  std::uint64_t first = 0;
+  std::uint32_t lost = 0;
+  std::uint64_t resume = kNoResume;
+};
+
 struct Decoded {
   std::size_t file_size = 0;
   core::LogHeader header;
   std::map<int, core::ParsedFormat> formats;
   std::map<int, std::vector<Row>> rows;
   std::vector<std::pair<std::string, double>> params;  // the snapshot
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> dropouts;
+  std::vector<Dropout> dropouts;
   std::uint64_t bad_records = 0;  // data records that do not match their format
   core::LogStatus status = core::LogStatus::kOk;
   std::size_t error_offset = 0;

@@ -272,15 +272,46 @@ std::string path_data(const std::vector<Piece>& pieces) {
   return d;
 }
 
+// What every time plot shares: the time range, the mode spans and the dropouts.
+struct ModeSpan {
+  double t0 = 0, t1 = 0;
+  double mode = 0;  // the cycle's mode value
+};
+// A dropout: from the first frame that lost its records to the frame logging resumed with.
+struct Gap {
+  double t0 = 0, t1 = 0;
+  Dropout d;
+};
+struct TimeAxis {
+  double t0 = 0, t1 = 1;
+  std::vector<ModeSpan> spans;
+  std::vector<Gap> gaps;  // in time order
+
+  // Records were lost between two samples at times a < b: nothing may be drawn across.
+  bool gap_between(double a, double b) const {
+    for (const Gap& g : gaps) {
+      if (g.t0 > a && g.t0 <= b) return true;
+    }
+    return false;
+  }
+  // The start of the first gap after time a, or b when none starts in (a, b].
+  double hold_until(double a, double b) const {
+    for (const Gap& g : gaps) {
+      if (g.t0 > a && g.t0 <= b) return g.t0;
+    }
+    return b;
+  }
+};
+
 bool drawn(const std::vector<char>* valid, std::size_t i) {
   return valid == nullptr || (*valid)[i] != 0;
 }
 
 // A time series as drawn: in every pixel column its smallest and largest sample, in time order,
 // so a one-sample spike stays visible; then simplify(). A masked or non-finite sample breaks
-// the line.
+// the line, and so does a dropout.
 std::vector<Piece> time_pieces(const std::vector<double>& t, const std::vector<double>& y,
-                               const std::vector<char>* valid, const Axes& ax) {
+                               const std::vector<char>* valid, const Axes& ax, const TimeAxis& ta) {
   std::vector<Piece> pieces;
   Piece cur;
   bool open = false;  // a column is being collected
@@ -304,6 +335,7 @@ std::vector<Piece> time_pieces(const std::vector<double>& t, const std::vector<d
       close_piece();
       continue;
     }
+    if (i > 0 && ta.gap_between(t[i - 1], t[i])) close_piece();
     const double c = std::floor(ax.px(t[i]));
     if (!open || c != col) {
       close_column();
@@ -372,16 +404,6 @@ std::string x_ticks(const Axes& ax, int want, bool grid, bool labels) {
   return o;
 }
 
-// What every time plot shares: the time range and the mode spans.
-struct ModeSpan {
-  double t0 = 0, t1 = 0;
-  double mode = 0;  // the cycle's mode value
-};
-struct TimeAxis {
-  double t0 = 0, t1 = 1;
-  std::vector<ModeSpan> spans;
-};
-
 Axes time_axes(const TimeAxis& ta, double top, double height) {
   Axes ax;
   ax.x0 = ta.t0;
@@ -398,11 +420,26 @@ std::string mode_markers(const Axes& ax, const TimeAxis& ta) {
   std::string o;
   double last = -1;
   for (std::size_t i = 1; i < ta.spans.size(); ++i) {
+    if (ta.spans[i].mode == ta.spans[i - 1].mode) continue;  // split by a dropout only
     const double x = std::round(ax.px(ta.spans[i].t0) * 2) / 2;
     if (x == last) continue;
     last = x;
     o += fmt("<line class='mm' x1='%.1f' y1='%.0f' x2='%.1f' y2='%.0f' stroke='%s'/>", x, ax.top, x,
              ax.top + ax.height, mode_color(small_int(ta.spans[i].mode, 255)));
+  }
+  return o;
+}
+
+// Grey bands where records were lost (dropouts), at least a pixel wide.
+std::string gap_bands(const Axes& ax, const TimeAxis& ta) {
+  std::string o;
+  for (const Gap& g : ta.gaps) {
+    const double x0 = std::clamp(ax.px(g.t0), ax.left, ax.left + ax.width);
+    const double x1 = std::clamp(ax.px(g.t1), ax.left, ax.left + ax.width);
+    o +=
+        fmt("<rect class='gap' x='%.1f' y='%.0f' width='%.1f' height='%.0f'><title>dropout: "
+            "%u frames of records lost from frame %" PRIu64 " (%.3f s to %.3f s)</title></rect>",
+            x0, ax.top, std::max(1.0, x1 - x0), ax.height, g.d.lost, g.d.first, g.t0, g.t1);
   }
   return o;
 }
@@ -448,7 +485,7 @@ std::string time_figure(const std::string& id, const std::string& title,
     ax.y0 = lo - pad;
     ax.y1 = hi + pad;
     o += box(ax) + y_ticks(ax, 4, true) + x_ticks(ax, 10, true, pi + 1 == panels.size()) +
-         mode_markers(ax, ta);
+         gap_bands(ax, ta) + mode_markers(ax, ta);
     // The panel's name heads its legend; the n-th line has the same colour in every panel
     // (base blue and reference orange, joint 0 of either arm blue).
     o += fmt("<text class='pl' x='%.0f' y='%.0f'>", kW - kR + 10, ax.top + 9) +
@@ -456,7 +493,7 @@ std::string time_figure(const std::string& id, const std::string& title,
     for (std::size_t li = 0; li < p.lines.size(); ++li) {
       const Line& l = p.lines[li];
       o += "<path class='s' data-col='" + html_escape(l.label) + "' stroke='" + color(li) +
-           "' d='" + path_data(time_pieces(t, *l.y, l.valid, ax)) + "'/>";
+           "' d='" + path_data(time_pieces(t, *l.y, l.valid, ax, ta)) + "'/>";
       o += legend_entry(li + 1, ax.top, color(li), l.label);
     }
     top += heights[pi] + kGap;
@@ -485,7 +522,7 @@ std::string mode_timeline(const TimeAxis& ta) {
   };
   auto row_top = [&](double r) { return ax.top + (n - 1 - r) * kRowH; };  // the first row lowest
   std::string o = svg_open("mode-timeline", h, "mode timeline");
-  o += box(ax) + x_ticks(ax, 10, true, true);
+  o += box(ax) + x_ticks(ax, 10, true, true) + gap_bands(ax, ta);
   for (std::size_t r = 0; r < rows.size(); ++r) {
     const double y = row_top(static_cast<double>(r));
     if (r + 1 < rows.size()) {
@@ -499,7 +536,7 @@ std::string mode_timeline(const TimeAxis& ta) {
     const ModeSpan& s = ta.spans[i];
     const double x0 = ax.px(s.t0), w = std::max(1.0, ax.px(s.t1) - x0);
     const double y = row_top(row_of(s.mode));
-    if (i > 0) {  // the step from the previous mode's row
+    if (i > 0 && ta.spans[i - 1].t1 >= s.t0) {  // the step from the previous mode's row
       const double yp = row_top(row_of(ta.spans[i - 1].mode));
       o += fmt("<line class='step' x1='%.1f' y1='%.0f' x2='%.1f' y2='%.0f'/>", x0, yp + kRowH / 2,
                x0, y + kRowH / 2);
@@ -554,8 +591,10 @@ std::string flag_strip(const std::vector<double>& t, const std::vector<Lane>& la
       const std::uint32_t bits = is_u32(v[i]) ? static_cast<std::uint32_t>(v[i]) : 1u;
       const std::size_t c0 = column(t[i]);
       std::size_t c1 = c0;
-      if (i + 1 < t.size() && std::isfinite(t[i + 1])) c1 = std::max(c0, column(t[i + 1]));
-      if (c1 > c0) --c1;  // the next sample's column is its own
+      if (i + 1 < t.size() && std::isfinite(t[i + 1])) {
+        c1 = std::max(c0, column(ta.hold_until(t[i], t[i + 1])));
+      }
+      if (c1 > c0) --c1;  // the next sample's (or the dropout's) column is its own
       for (std::size_t k = c0; k <= c1; ++k) on[k] |= bits;
     }
     for (std::size_t a = 0; a < cols;) {
@@ -578,7 +617,7 @@ std::string flag_strip(const std::vector<double>& t, const std::vector<Lane>& la
     o += fmt("<text x='%.0f' y='%.0f'>", kW - kR + 10, y + 11) + html_escape(lane.name) +
          "</text></g>";
   }
-  o += mode_markers(ax, ta);
+  o += gap_bands(ax, ta) + mode_markers(ax, ta);
   o += fmt("<text class='xt' x='%.0f' y='%.0f'>t [s]</text>", kL + kPlotW / 2, h - 4);
   return o + "</svg>\n";
 }
@@ -626,12 +665,13 @@ struct Track {
   const std::vector<double>* x = nullptr;
   const std::vector<double>* y = nullptr;
   const std::vector<char>* valid = nullptr;  // drawn where set; null: every sample
+  const std::vector<double>* t = nullptr;    // the samples' times: no line across a dropout
 };
 
 // The map view, equal axes so a trajectory keeps its shape: with a map, the plot spans the
 // whole map and draws it (cells, goal) under the tracks.
-std::string map_plot(const std::string& title, const std::vector<Track>& tracks,
-                     const LogMap* map) {
+std::string map_plot(const std::string& title, const std::vector<Track>& tracks, const LogMap* map,
+                     const TimeAxis& ta) {
   constexpr double h = 440, T = kTitleH + 4, B = kAxisH + 2;
   double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
   auto include = [&](double x, double y) {
@@ -719,6 +759,10 @@ std::string map_plot(const std::string& title, const std::vector<Track>& tracks,
     Piece cur;
     for (std::size_t i = 0; i < s.x->size(); ++i) {
       const double x = (*s.x)[i], y = (*s.y)[i];
+      if (i > 0 && s.t != nullptr && ta.gap_between((*s.t)[i - 1], (*s.t)[i]) && !cur.empty()) {
+        pieces.push_back(simplify(cur));
+        cur.clear();
+      }
       if (drawn(s.valid, i) && std::isfinite(x) && std::isfinite(y)) {
         cur.push_back(Pt{px(x), py(y)});
       } else if (!cur.empty()) {
@@ -916,24 +960,27 @@ void cycle_section(Page& page, const Decoded& d, const core::ParsedFormat& cycle
 
   const int bx = column("base_x"), by = column("base_y");
   if (bx >= 0 && by >= 0) {
-    std::vector<Track> tracks{
-        {"base", &col[static_cast<std::size_t>(bx)], &col[static_cast<std::size_t>(by)], nullptr}};
+    std::vector<Track> tracks{{"base", &col[static_cast<std::size_t>(bx)],
+                               &col[static_cast<std::size_t>(by)], nullptr, &t}};
     const int rx = column("ref_x"), ry = column("ref_y");
     if (rx >= 0 && ry >= 0) {
       tracks.push_back({"reference", &col[static_cast<std::size_t>(rx)],
-                        &col[static_cast<std::size_t>(ry)], ref_mask});
+                        &col[static_cast<std::size_t>(ry)], ref_mask, &t});
     }
     page.add(map_plot(map != nullptr ? "map and base trajectory (map frame, m)"
                                      : "base trajectory (map frame, m)",
-                      tracks, map));
+                      tracks, map, ta));
   }
 
   const int im = column("mode");
   if (im >= 0) {
     const auto& m = col[static_cast<std::size_t>(im)];
+    // A span holds until the next mode change, or until a dropout: what the mode was while
+    // records were lost is not known.
     for (std::size_t i = 0; i < m.size(); ++i) {
-      if (ta.spans.empty() || m[i] != ta.spans.back().mode) {
-        if (!ta.spans.empty()) ta.spans.back().t1 = t[i];
+      const bool gap = i > 0 && ta.gap_between(t[i - 1], t[i]);
+      if (ta.spans.empty() || m[i] != ta.spans.back().mode || gap) {
+        if (!ta.spans.empty()) ta.spans.back().t1 = gap ? ta.hold_until(t[i - 1], t[i]) : t[i];
         ta.spans.push_back(ModeSpan{t[i], t[i], m[i]});
       }
     }
@@ -999,7 +1046,8 @@ int log_report(const std::string& path, const std::string& out) {
       ".yt{text-anchor:end}.xt,.dur{text-anchor:middle}.dur{fill:#fff}.pl{font-weight:bold}"
       ".flag{fill:#fff;font-size:10px}"
       ".box{fill:none;stroke:#999}.grid{stroke:#eee}.lane{fill:#f2f2f2}.step{stroke:#666}"
-      ".mm{stroke-opacity:.5;stroke-dasharray:4 3}.s{fill:none;stroke-width:1.2}"
+      ".mm{stroke-opacity:.5;stroke-dasharray:4 "
+      "3}.gap{fill:#7f7f7f;fill-opacity:.3;stroke:none}.s{fill:none;stroke-width:1.2}"
       "table{border-collapse:collapse;background:#fff;margin:6px 0;font-size:13px}"
       "td,th{border:1px solid #ccc;padding:2px 8px;text-align:left}</style></head><body>\n";
   html += "<h1>HARMONI log report</h1><p>" + html_escape(path) + ": " +
@@ -1037,6 +1085,16 @@ int log_report(const std::string& path, const std::string& out) {
     }
   }
 
+  for (const Dropout& x : d.dropouts) {
+    const double g0 = static_cast<double>(x.first) * core::kFramePeriod_s;
+    const double g1 = x.resume != Dropout::kNoResume
+                          ? static_cast<double>(x.resume) * core::kFramePeriod_s
+                          : ta.t1;
+    ta.gaps.push_back(Gap{g0, std::max(g0, g1), x});
+  }
+  std::sort(ta.gaps.begin(), ta.gaps.end(),
+            [](const Gap& a, const Gap& b) { return a.d.first < b.d.first; });
+
   const std::string ms_per_column = fmt("%.0f ms", (ta.t1 - ta.t0) / kPlotW * 1e3);
   html +=
       "<p class='note'>The plots are decimated for drawing: a time plot keeps, in every pixel "
@@ -1046,7 +1104,8 @@ int log_report(const std::string& path, const std::string& out) {
       "every line drops the points that would move it by less than " +
       fmt("%g", kTolPx) +
       " px. <code>harmoni log csv</code> writes every sample. Dashed lines in the time plots "
-      "mark mode changes.</p>\n";
+      "mark mode changes; grey bands mark dropouts (frames whose records were lost), and no "
+      "line or span is drawn across one.</p>\n";
   if (cycle != nullptr) cycle_section(page, d, *cycle, has_map ? &map : nullptr, ta);
   html += table_section(d, "events", "event");
   html += table_section(d, "parameter changes", "param_change");
@@ -1066,7 +1125,7 @@ int log_report(const std::string& path, const std::string& out) {
   }
   if (has_map && page.html.find("<svg id='map-plot'") == std::string::npos) {
     html += "<h2>map</h2>";  // a map but no trajectory to draw over it
-    page.add(map_plot("map (map frame, m)", {}, &map));
+    page.add(map_plot("map (map frame, m)", {}, &map, ta));
   }
   if (page.plots == 0) html += "<p>No data records to plot.</p>";
   html += "</body></html>\n";

@@ -16,10 +16,12 @@
 #include <string>
 #include <vector>
 
+#include "firmware/app/controller.hpp"
 #include "firmware/app/cycle_io.hpp"
 #include "firmware/core/crc32.hpp"
 #include "firmware/core/log_format.hpp"
 #include "firmware/nav/nav_types.hpp"
+#include "hal/posix/log_writer.hpp"
 #include "hal/replay/trace_file.hpp"
 #include "tests/host/e2e_util.hpp"
 
@@ -187,21 +189,36 @@ struct Px {
   double x, y;
 };
 
-// The points of the path whose attributes hold `attr` (e.g. "id='track-reference'").
-std::vector<Px> path_points(const std::string& svg, const std::string& attr) {
+// The pieces of a path ("M ... L ... M ..."), each as its points.
+std::vector<std::vector<Px>> path_pieces(const std::string& svg, const std::string& attr) {
+  std::vector<std::vector<Px>> pieces;
   const std::size_t at = svg.find("<path " + attr);
   const std::size_t a = svg.find(" d='", at);
   if (at == std::string::npos || a == std::string::npos) {
-    ADD_FAILURE() << "no <path " << attr << "> with points";
-    return {};
+    ADD_FAILURE() << "no <path " << attr << ">";
+    return pieces;
   }
-  std::string d = svg.substr(a + 4, svg.find('\'', a + 4) - a - 4);
-  std::replace(d.begin(), d.end(), 'M', ' ');
-  std::replace(d.begin(), d.end(), 'L', ' ');
+  const std::string d = svg.substr(a + 4, svg.find('\'', a + 4) - a - 4);
+  for (std::size_t m = d.find('M'); m != std::string::npos;) {
+    const std::size_t next = d.find('M', m + 1);
+    std::string piece = d.substr(m + 1, next == std::string::npos ? next : next - m - 1);
+    std::replace(piece.begin(), piece.end(), 'L', ' ');
+    std::istringstream in(piece);
+    std::vector<Px> pts;
+    double x, y;
+    while (in >> x >> y) pts.push_back({x, y});
+    pieces.push_back(pts);
+    m = next;
+  }
+  return pieces;
+}
+
+// The points of the path whose attributes hold `attr` (e.g. "id='track-reference'").
+std::vector<Px> path_points(const std::string& svg, const std::string& attr) {
   std::vector<Px> pts;
-  std::istringstream in(d);
-  double x, y;
-  while (in >> x >> y) pts.push_back({x, y});
+  for (const auto& piece : path_pieces(svg, attr)) {
+    pts.insert(pts.end(), piece.begin(), piece.end());
+  }
   return pts;
 }
 
@@ -679,6 +696,106 @@ TEST(LogTools, ReportDrawsWhatTheLidarSawOverTheMap) {
   EXPECT_NE(page.find("seen by the lidar"), std::string::npos);
   // A log without lidar passes (the committed trace has no map) has no such layer.
   EXPECT_EQ(report_of(replay_log(), "seen_none").find("<g id='seen'"), std::string::npos);
+}
+
+// The committed trace replayed in the room with a log that is not drained from frame 1000 for
+// 4000 frames: once its ring is full the frames find no room and lose their records, and the
+// next frame with room carries one dropout record.
+std::string dropout_log() {
+  static const std::string path = [] {
+    hal::Trace t;
+    EXPECT_EQ(hal::load_trace(kTrace, t), "");
+    auto ctl = std::make_unique<app::Controller>();
+    EXPECT_EQ(ctl->set_map(*room_map()), nullptr);
+    ctl->set_goal(kRoomGoal);
+    auto out = std::make_unique<app::CycleOutput>();
+    const std::string p = temp_dir() + "/dropout.hlog";
+    hal::LogFileWriter log;
+    EXPECT_EQ(log.open(p, *ctl, 1), "");
+    for (std::size_t f = 0; f < t.frames.size(); ++f) {
+      ctl->step(t.frames[f], *out);
+      log.push(*out);
+      if (f < 1000 || f >= 5000) {
+        EXPECT_TRUE(log.drain());
+      }
+    }
+    EXPECT_GT(log.dropped_frames(), 100u);
+    EXPECT_EQ(log.close(), "");
+    return p;
+  }();
+  return path;
+}
+
+// The x and width attributes of every <rect ...> in `svg` whose text starts with `prefix`.
+std::vector<std::pair<double, double>> rects_x(const std::string& svg, const std::string& prefix) {
+  std::vector<std::pair<double, double>> r;
+  static const std::regex xw("x='([-0-9.]+)' y='[-0-9.]+' width='([0-9.]+)'");
+  for (std::size_t at = svg.find(prefix); at != std::string::npos; at = svg.find(prefix, at + 1)) {
+    std::smatch m;
+    const std::string tag = svg.substr(at, svg.find('>', at) - at);
+    if (std::regex_search(tag, m, xw)) r.emplace_back(std::stod(m[1]), std::stod(m[2]));
+  }
+  return r;
+}
+
+TEST(LogTools, ReportMarksDropoutsAndDrawsNothingAcrossThem) {
+  auto r = run_cli("log info " + dropout_log());
+  ASSERT_EQ(r.rc, 0) << r.out;
+  std::smatch m;
+  ASSERT_TRUE(std::regex_search(r.out, m, std::regex("dropouts 1 \\(([0-9]+) frames"))) << r.out;
+  const std::string lost = m[1];
+  EXPECT_TRUE(std::regex_search(
+      r.out, std::regex("from frame [0-9]+: " + lost +
+                        " frames lost their records, logging resumed at frame [0-9]+\\n")))
+      << r.out;
+  // dropouts.csv: where the loss began, how many frames lost records, where logging resumed.
+  const std::string dir = temp_dir() + "/csv_dropout";
+  ASSERT_EQ(run_cli("log csv " + dropout_log() + " -o " + dir).rc, 0);
+  const std::string csv = read_text(dir + "/dropouts.csv");
+  ASSERT_TRUE(std::regex_search(csv, m,
+                                std::regex("first_frame,frames_lost,resume_frame\\n"
+                                           "([0-9]+)," +
+                                           lost + ",([0-9]+)\\n")))
+      << csv;
+  EXPECT_GE(std::stoull(m[1]), 1000u);
+  EXPECT_GT(std::stoull(m[2]), std::stoull(m[1]) + std::stoull(lost));  // not every frame logs
+  EXPECT_LE(std::stoull(m[2]), 5010u);  // frame 5000 still found the ring full
+  const std::string page = report_of(dropout_log(), "dropout");
+  EXPECT_NE(page.find(" 1 dropouts</p>"), std::string::npos);
+  EXPECT_NE(page.find("dropout: " + lost + " frames of records lost from frame "),
+            std::string::npos);
+  // Every time plot shows the band; the joint plot's leader line stops before it and starts
+  // again after it.
+  const std::string joints = figure(page, "joints");
+  const auto gaps = rects_x(joints, "<rect class='gap'");
+  ASSERT_EQ(gaps.size(), 2u);  // one per panel (LRA, FRA)
+  const double g0 = gaps[0].first, g1 = gaps[0].first + gaps[0].second;
+  EXPECT_GT(gaps[0].second, 20.0);  // 0.5 s or so of a 6 s axis
+  const auto pieces = path_pieces(joints, "class='s' data-col='q_lra_0_rad'");
+  bool before = false, after = false;
+  for (const auto& pc : pieces) {
+    ASSERT_FALSE(pc.empty());
+    double lo = pc[0].x, hi = pc[0].x;
+    for (const Px& p : pc) lo = std::min(lo, p.x), hi = std::max(hi, p.x);
+    EXPECT_FALSE(lo < g0 + 0.5 && hi > g1 - 0.5)
+        << "a line across the dropout: " << lo << ".." << hi;
+    before |= std::fabs(hi - g0) < 2.0;
+    after |= std::fabs(lo - g1) < 2.0;
+  }
+  EXPECT_TRUE(before && after) << pieces.size() << " pieces";
+  for (const char* id : {"mode-timeline", "torques", "flags"}) {
+    EXPECT_EQ(rects_x(figure(page, id), "<rect class='gap'").size(),
+              std::string(id) == "torques" ? 2u : 1u)
+        << id;
+  }
+  // The mode does not change across the dropout: no mode-change marker anywhere.
+  EXPECT_EQ(page.find("<line class='mm'"), std::string::npos);
+  // The mode span before the dropout ends where it starts; the next one starts after it.
+  const auto spans = rects_x(figure(page, "mode-timeline"), "<rect class='span'");
+  ASSERT_GE(spans.size(), 2u);
+  for (const auto& [x, w] : spans) {
+    EXPECT_TRUE(x + w <= g0 + 0.5 || x >= g1 - 0.5) << "a mode span across the dropout";
+  }
 }
 
 }  // namespace
