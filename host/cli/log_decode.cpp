@@ -156,13 +156,15 @@ bool find_map(const Decoded& d, LogMap& m) {
     m.runs.push_back(x);
     m.last_frame = std::max(m.last_frame, r.frame);
   }
-  // What the lidar saw: the union of every pass, one cell once.
+  // What the lidar saw: every cell any pass marked, once, with the number of passes that did.
   const core::ParsedFormat* obs = find_format(d, "obstacle_run");
   if (obs == nullptr) return true;
   const int op = field_index(*obs, "pass"), ocy = field_index(*obs, "cy");
   const int ocx = field_index(*obs, "cx0"), ol = field_index(*obs, "length");
   if (op < 0 || ocy < 0 || ocx < 0 || ol < 0) return true;
-  std::vector<char> cell(static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height), 0);
+  const std::size_t n_cells =
+      static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height);
+  std::vector<int> count(n_cells, 0), last_pass(n_cells, -1);
   std::vector<int> passes;
   for (const Row& r : rows_of(d, *obs)) {
     if (r.frame < last.frame) continue;  // seen on an earlier map
@@ -175,21 +177,24 @@ bool find_map(const Decoded& d, LogMap& m) {
     }
     if (std::find(passes.begin(), passes.end(), pass) == passes.end()) passes.push_back(pass);
     for (int cx = cx0; cx < cx0 + len; ++cx) {
-      cell[static_cast<std::size_t>(cy) * static_cast<std::size_t>(m.width) +
-           static_cast<std::size_t>(cx)] = 1;
+      const std::size_t c = static_cast<std::size_t>(cy) * static_cast<std::size_t>(m.width) +
+                            static_cast<std::size_t>(cx);
+      if (last_pass[c] != pass) ++count[c];  // a pass counts once per cell
+      last_pass[c] = pass;
     }
   }
   m.seen_passes = static_cast<std::uint32_t>(passes.size());
   for (int cy = 0; cy < m.height; ++cy) {
     const std::size_t row = static_cast<std::size_t>(cy) * static_cast<std::size_t>(m.width);
     for (int cx = 0; cx < m.width;) {
-      if (cell[row + static_cast<std::size_t>(cx)] == 0) {
+      const int n = count[row + static_cast<std::size_t>(cx)];
+      if (n == 0) {
         ++cx;
         continue;
       }
       int end = cx + 1;
-      while (end < m.width && cell[row + static_cast<std::size_t>(end)] != 0) ++end;
-      m.seen.push_back({cy, cx, end - cx, 1});
+      while (end < m.width && count[row + static_cast<std::size_t>(end)] == n) ++end;
+      m.seen.push_back({cy, cx, end - cx, n});
       cx = end;
     }
   }
@@ -213,9 +218,13 @@ std::string map_summary(const LogMap& m) {
   }
   if (m.seen_passes > 0) {
     std::size_t cells = 0;
-    for (const LogMap::Run& r : m.seen) cells += static_cast<std::size_t>(r.length);
+    std::size_t every = 0;
+    for (const LogMap::Run& r : m.seen) {
+      cells += static_cast<std::size_t>(r.length);
+      if (r.value == static_cast<int>(m.seen_passes)) every += static_cast<std::size_t>(r.length);
+    }
     s += "; the lidar marked " + std::to_string(cells) + " cells in " +
-         std::to_string(m.seen_passes) + " passes";
+         std::to_string(m.seen_passes) + " passes (" + std::to_string(every) + " in every pass)";
   }
   if (m.bad_runs > 0) s += ", " + std::to_string(m.bad_runs) + " runs outside the map skipped";
   return s;

@@ -60,7 +60,8 @@ struct LogMap {
   double resolution_m = 0, origin_x_m = 0, origin_y_m = 0;
   double goal_x_m = NAN, goal_y_m = NAN, goal_yaw_rad = NAN;
   std::vector<Run> runs;
-  // The cells the lidar marked (obstacle_run records, every pass after the map): value 1.
+  // The cells the lidar marked (obstacle_run records, every pass after the map), each cell once;
+  // value: in how many of the seen_passes it was marked.
   std::vector<Run> seen;
   std::uint32_t seen_passes = 0;
   std::uint64_t first_frame = 0, last_frame = 0;  // the frames the map was written in

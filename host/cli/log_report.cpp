@@ -657,7 +657,14 @@ std::vector<CellRect> merge_runs(std::vector<LogMap::Run> runs) {
 
 constexpr const char* kOccupiedFill = "#3a3a3a";
 constexpr const char* kUnknownFill = "#b4b4b4";
-constexpr const char* kSeenFill = "#d62728";
+struct SeenGroup {
+  const char *cls, *fill, *label;
+};
+constexpr SeenGroup kSeenGroups[3] = {
+    {"seen-every", "#d62728", "lidar: every pass"},
+    {"seen-some", "#ee8586", "lidar: some passes"},
+    {"seen-one", "#f7c5c5", "lidar: one pass"},
+};
 constexpr const char* kGoalColor = "#2ca02c";
 
 struct Track {
@@ -730,17 +737,28 @@ std::string map_plot(const std::string& title, const std::vector<Track>& tracks,
     legend.emplace_back("occupied", kOccupiedFill);
     legend.emplace_back("unknown", kUnknownFill);
     if (!map->seen.empty()) {
-      // Over the map: every cell the lidar marked in any pass (the obstacles the robot saw,
-      // the ones the map does not know included).
-      o +=
-          fmt("<g id='seen' transform='matrix(%.6f 0 0 %.6f %.3f %.3f)' "
-              "shape-rendering='crispEdges' fill='%s' fill-opacity='0.75'>",
-              sx, -sy, px(map->origin_x_m), py(map->origin_y_m), kSeenFill);
-      for (const CellRect& r : merge_runs(map->seen)) {
-        o += fmt("<rect x='%d' y='%d' width='%d' height='%d'/>", r.cx, r.cy, r.w, r.h);
+      // Over the map: every cell the lidar marked (the obstacles the robot saw, the ones the
+      // map does not know included), darker the more passes marked it: what it saw in every
+      // pass is there to stay, what one pass saw may have been in passing.
+      o += fmt(
+          "<g id='seen' transform='matrix(%.6f 0 0 %.6f %.3f %.3f)' shape-rendering='crispEdges' "
+          "fill-opacity='0.85'>",
+          sx, -sy, px(map->origin_x_m), py(map->origin_y_m));
+      const int passes = static_cast<int>(map->seen_passes);
+      std::vector<LogMap::Run> by[3];  // every pass, some passes, one pass (of several)
+      for (const LogMap::Run& r : map->seen) {
+        by[r.value >= passes ? 0 : r.value == 1 ? 2 : 1].push_back(r);
+      }
+      for (int k = 0; k < 3; ++k) {
+        if (by[k].empty()) continue;
+        o += fmt("<g class='%s' fill='%s'>", kSeenGroups[k].cls, kSeenGroups[k].fill);
+        for (const CellRect& r : merge_runs(by[k])) {
+          o += fmt("<rect x='%d' y='%d' width='%d' height='%d'/>", r.cx, r.cy, r.w, r.h);
+        }
+        o += "</g>";
+        legend.emplace_back(kSeenGroups[k].label, kSeenGroups[k].fill);
       }
       o += "</g>";
-      legend.emplace_back("seen by the lidar", kSeenFill);
     }
     if (map->has_goal()) {
       const double gx = px(map->goal_x_m), gy = py(map->goal_y_m);

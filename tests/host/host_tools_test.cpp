@@ -680,22 +680,74 @@ TEST(ReplayCompare, IdenticalLogsAndTheFirstDifferingField) {
   EXPECT_NE(r.out.find(", field "), std::string::npos) << r.out;
 }
 
+// The rects of the report's lidar layer in group `cls` ("seen-every", "seen-some", "seen-one"):
+// the cells they cover, as cy * 100000 + cx.
+std::vector<long> seen_cells(const std::string& page, const std::string& cls) {
+  std::vector<long> cells;
+  const std::size_t g = page.find("<g class='" + cls + "'");
+  if (g == std::string::npos) return cells;
+  const std::size_t end = page.find("</g>", g);
+  static const std::regex rect(
+      "<rect x='([0-9]+)' y='([0-9]+)' width='([0-9]+)' height='([0-9]+)'");
+  const std::string body = page.substr(g, end - g);
+  for (std::sregex_iterator it(body.begin(), body.end(), rect), e; it != e; ++it) {
+    const long x = std::stol((*it)[1]), y = std::stol((*it)[2]);
+    for (long cy = y; cy < y + std::stol((*it)[4]); ++cy) {
+      for (long cx = x; cx < x + std::stol((*it)[3]); ++cx) cells.push_back(cy * 100000 + cx);
+    }
+  }
+  return cells;
+}
+
 TEST(LogTools, ReportDrawsWhatTheLidarSawOverTheMap) {
   // The paper room's walls and boxes are within the lidar's range from the start pose.
   auto r = run_cli("log info " + sim_log());
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("obstacle_run"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("in 1 passes"), std::string::npos) << r.out;
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(r.out, m,
+                        std::regex("the lidar marked ([0-9]+) cells in 1 passes \\(([0-9]+) "
+                                   "in every pass\\)")))
+      << r.out;
+  EXPECT_EQ(m[1], m[2]);  // one pass: every cell it marked is in every pass
   const std::string page = report_of(sim_log(), "seen");
-  const std::size_t g = page.find("<g id='seen'");
-  ASSERT_NE(g, std::string::npos);
-  const std::size_t end = page.find("</g>", g);
-  std::size_t rects = 0;
-  for (std::size_t at = page.find("<rect", g); at < end; at = page.find("<rect", at + 1)) ++rects;
-  EXPECT_GT(rects, 5u);
-  EXPECT_NE(page.find("seen by the lidar"), std::string::npos);
+  ASSERT_NE(page.find("<g id='seen'"), std::string::npos);
+  const auto every = seen_cells(page, "seen-every");
+  EXPECT_GT(every.size(), 100u);
+  EXPECT_EQ(every.size(), std::stoul(m[1]));
+  EXPECT_EQ(page.find("<g class='seen-one'"), std::string::npos);
+  EXPECT_NE(page.find("lidar: every pass"), std::string::npos);
   // A log without lidar passes (the committed trace has no map) has no such layer.
   EXPECT_EQ(report_of(replay_log(), "seen_none").find("<g id='seen'"), std::string::npos);
+}
+
+TEST(LogTools, ReportShadesTheLidarLayerByHowManyPassesMarkedACell) {
+  // 7 s of the paper run: passes at 1 s and 6 s. The walls near the start are marked in both;
+  // the base has moved, so the second pass marks cells the first could not see, and the first
+  // marked cells the second no longer does.
+  const std::string log = temp_dir() + "/sim7s.hlog";
+  auto r = run_cli("sim --quiet --max-time 7 --log " + log);
+  ASSERT_EQ(r.rc, 1) << r.out;  // stopped at --max-time
+  r = run_cli("log info " + log);
+  std::smatch m;
+  ASSERT_TRUE(
+      std::regex_search(r.out, m,
+                        std::regex("the lidar marked ([0-9]+) cells in 2 passes \\(([0-9]+) "
+                                   "in every pass\\)")))
+      << r.out;
+  const std::string page = report_of(log, "seen2");
+  const auto every = seen_cells(page, "seen-every"), one = seen_cells(page, "seen-one");
+  EXPECT_EQ(every.size(), std::stoul(m[2]));
+  EXPECT_EQ(every.size() + one.size(), std::stoul(m[1]));
+  EXPECT_GT(every.size(), 100u);
+  EXPECT_GT(one.size(), 10u);
+  EXPECT_TRUE(seen_cells(page, "seen-some").empty());  // of two passes, a cell is in 1 or 2
+  std::vector<long> all = every;
+  all.insert(all.end(), one.begin(), one.end());
+  std::sort(all.begin(), all.end());
+  EXPECT_EQ(std::adjacent_find(all.begin(), all.end()), all.end()) << "a cell drawn twice";
+  EXPECT_NE(page.find("lidar: one pass"), std::string::npos);
 }
 
 // The committed trace replayed in the room with a log that is not drained from frame 1000 for
