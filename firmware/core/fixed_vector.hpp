@@ -56,7 +56,8 @@ class FixedVector {
   }
   bool erase_at(std::size_t i) {
     if (i >= size_) return false;
-    for (std::size_t k = i + 1; k < size_; ++k) data_[k - 1] = data_[k];
+    // size_ <= N always; the second bound says so to the compiler (GCC 12 -Warray-bounds).
+    for (std::size_t k = i + 1; k < size_ && k < N; ++k) data_[k - 1] = data_[k];
     --size_;
     return true;
   }

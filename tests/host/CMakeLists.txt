@@ -20,6 +20,12 @@ if(HARMONI_BUILD_HOST)
       HARMONI_CHROMIUM="${HARMONI_CHROMIUM}")
   endif()
   add_dependencies(harmoni_host_e2e_tests harmoni-fw harmoni)
+  if(HARMONI_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    # GCC 12 under ASan warns inside <regex> (std::function "may be used uninitialized"): a
+    # false positive in the standard library, not in these files.
+    set_source_files_properties(host_e2e_test.cpp host_tools_test.cpp
+      PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
+  endif()
   # The host-link load test counts overruns, so it runs alone: no other ctest job shares the two
   # cores with it.
   gtest_discover_tests(harmoni_host_e2e_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
