@@ -7,6 +7,7 @@
 #include "firmware/app/cycle_codec.hpp"
 #include "firmware/core/byte_codec.hpp"
 #include "firmware/core/crc32.hpp"
+#include "hal/common/atomic_file.hpp"
 
 namespace harmoni::hal {
 namespace {
@@ -64,18 +65,8 @@ std::vector<std::uint8_t> serialize_trace(const TraceWriter& w) {
 
 std::string TraceWriter::save(const std::string& path) const {
   const std::vector<std::uint8_t> all = serialize_trace(*this);
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) return "cannot write '" + tmp + "': " + std::strerror(errno);
-    f.write(reinterpret_cast<const char*>(all.data()), static_cast<std::streamsize>(all.size()));
-    if (!f) return "write to '" + tmp + "' failed";
-  }
-  // Rename so that an interrupted save never leaves a half-written trace under the real name.
-  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
-    return "cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(errno);
-  }
-  return {};
+  // Renamed into place: an interrupted save never leaves a half-written trace under the name.
+  return write_file_atomically(path, all.data(), all.size());
 }
 
 std::string parse_trace(const std::vector<std::uint8_t>& bytes, Trace& out) {

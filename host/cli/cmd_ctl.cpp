@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "firmware/core/params.hpp"
+#include "hal/common/atomic_file.hpp"
 #include "hal/common/toml_lite.hpp"
 #include "hal/posix/host_link_client.hpp"
 #include "hal/posix/host_link_key.hpp"
@@ -317,12 +318,12 @@ struct Ctl {
 
   int param_save(const std::string& path) {
     // Written beside the target path and renamed over it: a failed save leaves the old file.
-    const std::string tmp = path + ".tmp";
-    std::FILE* f = std::fopen(tmp.c_str(), "w");
-    if (f == nullptr) {
-      err("cannot write '" + tmp + "': " + std::strerror(errno));
+    hal::AtomicFile af;
+    if (const std::string e = af.open(path); !e.empty()) {
+      err(e);
       return 1;
     }
+    std::FILE* f = af.file();
     std::fprintf(f, "# HARMONI parameters read from %s (table hash %08x)\n",
                  client.endpoint().c_str(), core::param_table_hash());
     // One [section] per prefix (TOML defines each table once), in first-appearance order.
@@ -348,10 +349,8 @@ struct Ctl {
                      format_value(d, value_of(d)).c_str());
       }
     }
-    const bool ok = std::fclose(f) == 0;
-    if (!ok || std::rename(tmp.c_str(), path.c_str()) != 0) {
-      std::remove(tmp.c_str());
-      err("writing '" + path + "' failed: " + std::strerror(errno));
+    if (const std::string e = af.commit(); !e.empty()) {
+      err(e);
       return 1;
     }
     if (json) {

@@ -34,6 +34,7 @@
 #include "firmware/core/params.hpp"
 #include "firmware/modes/mode_machine.hpp"
 #include "firmware/nav/nav_types.hpp"
+#include "hal/common/atomic_file.hpp"
 #include "hal/posix/host_link_client.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/log_decode.hpp"
@@ -132,24 +133,36 @@ int log_csv(const std::string& path, const std::string& dir) {
     log_err("cannot create '" + dir + "': " + std::strerror(errno));
     return 1;
   }
+  // Every file through a temporary beside it, so a failed write leaves no half-written CSV
+  // under its real name.
   std::size_t files = 0;
+  auto write_csv = [&](const std::string& name, const std::function<void(std::FILE*)>& fill) {
+    const std::string out = dir + "/" + name;
+    hal::AtomicFile af;
+    std::string err = af.open(out);
+    if (err.empty()) {
+      fill(af.file());
+      err = af.commit();
+    }
+    if (!err.empty()) {
+      log_err(err);
+      return false;
+    }
+    ++files;
+    return true;
+  };
   for (const auto& [id, pf] : d.formats) {
-    const std::string out = dir + "/" + pf.name + ".csv";
-    std::FILE* f = std::fopen(out.c_str(), "w");
-    if (f == nullptr) {
-      log_err("cannot write '" + out + "': " + std::strerror(errno));
-      return 1;
-    }
-    // frame and t_s lead every file, unless the format carries its own t_s.
-    bool own_t = false;
-    for (std::uint8_t i = 0; i < pf.n_fields; ++i) own_t |= column_name(pf.fields[i]) == "t_s";
-    std::fprintf(f, own_t ? "frame" : "frame,t_s");
-    for (std::uint8_t i = 0; i < pf.n_fields; ++i) {
-      std::fprintf(f, ",%s", column_name(pf.fields[i]).c_str());
-    }
-    std::fprintf(f, "\n");
-    const auto it = d.rows.find(id);
-    if (it != d.rows.end()) {
+    const bool ok = write_csv(std::string(pf.name) + ".csv", [&, id = id, &pf = pf](std::FILE* f) {
+      // frame and t_s lead every file, unless the format carries its own t_s.
+      bool own_t = false;
+      for (std::uint8_t i = 0; i < pf.n_fields; ++i) own_t |= column_name(pf.fields[i]) == "t_s";
+      std::fprintf(f, own_t ? "frame" : "frame,t_s");
+      for (std::uint8_t i = 0; i < pf.n_fields; ++i) {
+        std::fprintf(f, ",%s", column_name(pf.fields[i]).c_str());
+      }
+      std::fprintf(f, "\n");
+      const auto it = d.rows.find(id);
+      if (it == d.rows.end()) return;
       for (const Row& r : it->second) {
         std::fprintf(f, "%" PRIu64, r.frame);
         if (!own_t) std::fprintf(f, ",%.3f", static_cast<double>(r.frame) * core::kFramePeriod_s);
@@ -158,27 +171,26 @@ int log_csv(const std::string& path, const std::string& dir) {
         }
         std::fprintf(f, "\n");
       }
-    }
-    std::fclose(f);
-    ++files;
+    });
+    if (!ok) return 1;
   }
-  if (std::FILE* f = std::fopen((dir + "/params.csv").c_str(), "w")) {
-    std::fprintf(f, "name,value\n");
-    for (const auto& [name, v] : d.params) std::fprintf(f, "%s,%.17g\n", name.c_str(), v);
-    std::fclose(f);
-    ++files;
-  }
-  if (std::FILE* f = std::fopen((dir + "/dropouts.csv").c_str(), "w")) {
-    // resume_frame: the frame whose records came next (empty when none did).
-    std::fprintf(f, "first_frame,frames_lost,resume_frame\n");
-    for (const auto& x : d.dropouts) {
-      std::fprintf(f, "%" PRIu64 ",%u,", x.first, x.lost);
-      if (x.resume != Dropout::kNoResume) std::fprintf(f, "%" PRIu64, x.resume);
-      std::fprintf(f, "\n");
-    }
-    std::fclose(f);
-    ++files;
-  }
+  const bool ok = write_csv("params.csv",
+                            [&](std::FILE* f) {
+                              std::fprintf(f, "name,value\n");
+                              for (const auto& [name, v] : d.params) {
+                                std::fprintf(f, "%s,%.17g\n", name.c_str(), v);
+                              }
+                            }) &&
+                  write_csv("dropouts.csv", [&](std::FILE* f) {
+                    // resume_frame: the frame whose records came next (empty when none did).
+                    std::fprintf(f, "first_frame,frames_lost,resume_frame\n");
+                    for (const auto& x : d.dropouts) {
+                      std::fprintf(f, "%" PRIu64 ",%u,", x.first, x.lost);
+                      if (x.resume != Dropout::kNoResume) std::fprintf(f, "%" PRIu64, x.resume);
+                      std::fprintf(f, "\n");
+                    }
+                  });
+  if (!ok) return 1;
   std::printf("wrote %zu CSV files to %s\n", files, dir.c_str());
   if (d.damaged()) {
     std::printf("DAMAGED: %s; the CSV files hold the records before it\n", d.damage().c_str());

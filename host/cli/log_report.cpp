@@ -27,6 +27,7 @@
 #include "firmware/core/params.hpp"
 #include "firmware/modes/mode_machine.hpp"
 #include "firmware/nav/nav_types.hpp"
+#include "hal/common/atomic_file.hpp"
 #include "host/cli/log_decode.hpp"
 
 namespace harmoni::cli {
@@ -1147,13 +1148,12 @@ int log_report(const std::string& path, const std::string& out) {
   }
   if (page.plots == 0) html += "<p>No data records to plot.</p>";
   html += "</body></html>\n";
-  std::FILE* f = std::fopen(out.c_str(), "w");
-  if (f == nullptr || std::fwrite(html.data(), 1, html.size(), f) != html.size()) {
-    if (f) std::fclose(f);
-    log_err("cannot write '" + out + "': " + std::strerror(errno));
+  // Through a temporary beside it: a failed write leaves no half-written page.
+  const std::string werr = hal::write_file_atomically(out, html.data(), html.size());
+  if (!werr.empty()) {
+    log_err(werr);
     return 1;
   }
-  std::fclose(f);
   std::printf("wrote %s: %zu plots, %zu bytes\n", out.c_str(), page.plots, html.size());
   if (d.damaged()) {
     std::printf("DAMAGED: %s; the report shows the records before it\n", d.damage().c_str());

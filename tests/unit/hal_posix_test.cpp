@@ -1,4 +1,5 @@
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cstdio>
 #include <fstream>
@@ -11,6 +12,7 @@
 #include "firmware/core/byte_codec.hpp"
 #include "firmware/core/log_reader.hpp"
 #include "firmware/core/params.hpp"
+#include "hal/common/atomic_file.hpp"
 #include "hal/posix/log_writer.hpp"
 #include "hal/posix/rt_runner.hpp"
 #include "hal/replay/replay_runner.hpp"
@@ -183,6 +185,51 @@ TEST(LogFileWriter, ReportsAPathItCannotCreate) {
   LogFileWriter log;
   const std::string err = log.open("/nonexistent-dir/x.hlog", *ctl, build_id());
   EXPECT_NE(err.find("cannot create log '/nonexistent-dir/x.hlog'"), std::string::npos) << err;
+}
+
+bool exists(const std::string& path) {
+  struct stat st {};
+  return ::stat(path.c_str(), &st) == 0;
+}
+
+TEST(AtomicFile, WritesTheWholeFileAndLeavesNoTemporary) {
+  const std::string path = temp_path("atomic_ok.txt");
+  ASSERT_EQ(write_file_atomically(path, "old", 3), "");
+  ASSERT_EQ(write_file_atomically(path, "new contents", 12), "");
+  const auto b = read_file(path);
+  EXPECT_EQ(std::string(b.begin(), b.end()), "new contents");
+  EXPECT_FALSE(exists(path + ".tmp"));
+  std::remove(path.c_str());
+}
+
+TEST(AtomicFile, AnAbandonedWriteKeepsTheOldFileAndRemovesTheTemporary) {
+  const std::string path = temp_path("atomic_abandoned.txt");
+  ASSERT_EQ(write_file_atomically(path, "old", 3), "");
+  {
+    AtomicFile f;
+    ASSERT_EQ(f.open(path), "");
+    std::fputs("half of the new", f.file());
+    EXPECT_TRUE(exists(path + ".tmp"));
+  }  // never committed: a failure half-way
+  const auto b = read_file(path);
+  EXPECT_EQ(std::string(b.begin(), b.end()), "old");
+  EXPECT_FALSE(exists(path + ".tmp"));
+  std::remove(path.c_str());
+}
+
+TEST(AtomicFile, ErrorsNameTheFileAndTheCause) {
+  std::string e = write_file_atomically("/nonexistent-dir/x.html", "x", 1);
+  EXPECT_NE(e.find("cannot write '/nonexistent-dir/x.html.tmp'"), std::string::npos) << e;
+  EXPECT_NE(e.find("No such file or directory"), std::string::npos) << e;
+  // The name is a directory: the rename fails, the directory and nothing else is left.
+  const std::string dir = temp_path("atomic_dir");
+  ::mkdir(dir.c_str(), 0755);
+  e = write_file_atomically(dir, "x", 1);
+  EXPECT_NE(e.find("cannot rename '" + dir + ".tmp' to '" + dir + "'"), std::string::npos) << e;
+  EXPECT_FALSE(exists(dir + ".tmp"));
+  ::rmdir(dir.c_str());
+  AtomicFile never_opened;
+  EXPECT_NE(never_opened.commit().find("is not open"), std::string::npos);
 }
 
 }  // namespace
