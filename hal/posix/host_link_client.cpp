@@ -147,7 +147,8 @@ std::string HostLinkClient::request(link::MsgType type, const std::vector<std::u
     e = exchange(last_sent_, seq_, reply);
     if (e == "refused") {
       return "nothing listens on " + endpoint_ +
-             " (connection refused): is harmoni-fw running with --link " + endpoint_ + "?";
+             " (connection refused): is harmoni-fw (or harmoni sim) running with --link " +
+             endpoint_ + "?";
     }
     if (e.empty()) {
       if (reply.is_error && reply.code == link::ErrorCode::kStaleSession && !rehello) {
@@ -162,7 +163,7 @@ std::string HostLinkClient::request(link::MsgType type, const std::vector<std::u
   char b[64];
   std::snprintf(b, sizeof b, "%.1f s", tries_ * timeout_ms_ / 1000.0);
   return "no answer from " + endpoint_ + " within " + b + " (" + std::to_string(tries_) +
-         " tries): is harmoni-fw running with --link " + endpoint_ + "?";
+         " tries): is harmoni-fw (or harmoni sim) running with --link " + endpoint_ + "?";
 }
 
 std::string HostLinkClient::hello(HelloInfo& out) {
@@ -176,13 +177,15 @@ std::string HostLinkClient::hello(HelloInfo& out) {
     e = exchange(last_sent_, seq_, r);
     if (e == "refused") {
       return "nothing listens on " + endpoint_ +
-             " (connection refused): is harmoni-fw running with --link " + endpoint_ + "?";
+             " (connection refused): is harmoni-fw (or harmoni sim) running with --link " +
+             endpoint_ + "?";
     }
     if (e.empty()) break;
   }
   if (!e.empty()) {
     session_ = keep;
-    return "no answer from " + endpoint_ + ": is harmoni-fw running with --link " + endpoint_ + "?";
+    return "no answer from " + endpoint_ + ": is harmoni-fw (or harmoni sim) running with --link " +
+           endpoint_ + "?";
   }
   if (r.is_error) return r.message;
   core::ByteReader rd(r.payload.data(), r.payload.size());

@@ -1,4 +1,4 @@
-// harmoni ctl: talk to a running harmoni-fw over the host link (DESIGN §5).
+// harmoni ctl: talk to a running harmoni-fw or harmoni sim --link over the host link (DESIGN §5).
 //
 //   harmoni ctl [--link ADDR:PORT] [--key FILE] [--json] [--timeout MS] COMMAND ...
 //     param list | param get NAME | param set NAME VALUE [NAME VALUE ...]
@@ -589,6 +589,6 @@ int cmd_ctl(int argc, char** argv) {
   return c.param_load(args[2]);
 }
 
-HARMONI_CLI_COMMAND("ctl", cmd_ctl, "talk to a running harmoni-fw over the host link");
+HARMONI_CLI_COMMAND("ctl", cmd_ctl, "talk to harmoni-fw or harmoni sim --link over the host link");
 
 }  // namespace harmoni::cli
