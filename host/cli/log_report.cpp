@@ -288,20 +288,19 @@ struct TimeAxis {
   std::vector<ModeSpan> spans;
   std::vector<Gap> gaps;  // in time order
 
+  // The first gap that starts after time a, or null (a binary search: a long log may hold many).
+  const Gap* first_after(double a) const {
+    const auto it = std::upper_bound(gaps.begin(), gaps.end(), a,
+                                     [](double v, const Gap& g) { return v < g.t0; });
+    return it != gaps.end() ? &*it : nullptr;
+  }
   // Records were lost between two samples at times a < b: nothing may be drawn across.
   bool gap_between(double a, double b) const {
-    for (const Gap& g : gaps) {
-      if (g.t0 > a && g.t0 <= b) return true;
-    }
-    return false;
+    const Gap* g = first_after(a);
+    return g != nullptr && g->t0 <= b;
   }
-  // The start of the first gap after time a, or b when none starts in (a, b].
-  double hold_until(double a, double b) const {
-    for (const Gap& g : gaps) {
-      if (g.t0 > a && g.t0 <= b) return g.t0;
-    }
-    return b;
-  }
+  // The start of the first gap in (a, b], or b when none starts there.
+  double hold_until(double a, double b) const { return gap_between(a, b) ? first_after(a)->t0 : b; }
 };
 
 bool drawn(const std::vector<char>* valid, std::size_t i) {
@@ -431,16 +430,31 @@ std::string mode_markers(const Axes& ax, const TimeAxis& ta) {
   return o;
 }
 
-// Grey bands where records were lost (dropouts), at least a pixel wide.
+// Grey bands where records were lost (dropouts), at least a pixel wide; dropouts less than a
+// pixel apart share one band, so a log with thousands of them stays a small page.
 std::string gap_bands(const Axes& ax, const TimeAxis& ta) {
   std::string o;
-  for (const Gap& g : ta.gaps) {
-    const double x0 = std::clamp(ax.px(g.t0), ax.left, ax.left + ax.width);
-    const double x1 = std::clamp(ax.px(g.t1), ax.left, ax.left + ax.width);
-    o +=
-        fmt("<rect class='gap' x='%.1f' y='%.0f' width='%.1f' height='%.0f'><title>dropout: "
-            "%u frames of records lost from frame %" PRIu64 " (%.3f s to %.3f s)</title></rect>",
-            x0, ax.top, std::max(1.0, x1 - x0), ax.height, g.d.lost, g.d.first, g.t0, g.t1);
+  const double lo = ax.left, hi = ax.left + ax.width;
+  for (std::size_t i = 0; i < ta.gaps.size();) {
+    const Gap& g = ta.gaps[i];
+    const double x0 = std::clamp(ax.px(g.t0), lo, hi);
+    double x1 = std::max(std::clamp(ax.px(g.t1), lo, hi), x0 + 1);
+    std::uint64_t lost = g.d.lost;
+    std::size_t j = i + 1;
+    for (; j < ta.gaps.size() && ax.px(ta.gaps[j].t0) <= x1 + 1; ++j) {
+      x1 = std::max(x1, std::clamp(ax.px(ta.gaps[j].t1), lo, hi));
+      lost += ta.gaps[j].d.lost;
+    }
+    const Gap& last = ta.gaps[j - 1];
+    const std::string what =
+        j - i == 1
+            ? fmt("dropout: %u frames of records lost from frame %" PRIu64, g.d.lost, g.d.first)
+            : fmt("%zu dropouts: %" PRIu64 " frames of records lost from frame %" PRIu64, j - i,
+                  lost, g.d.first);
+    o += fmt("<rect class='gap' x='%.1f' y='%.0f' width='%.1f' height='%.0f'><title>", x0, ax.top,
+             x1 - x0, ax.height) +
+         what + fmt(" (%.3f s to %.3f s)</title></rect>", g.t0, last.t1);
+    i = j;
   }
   return o;
 }
