@@ -956,7 +956,119 @@ void family_figures(Page& page, const core::ParsedFormat& pf, const std::string&
   }
 }
 
-// The cycle record: the map view, the mode timeline (which fills ta.spans) and the mode
+// A span holds until the next mode change, or until a dropout: what the mode was while records
+// were lost is not known.
+void fill_mode_spans(const Decoded& d, const core::ParsedFormat& cycle, TimeAxis& ta) {
+  const int im = field_index(cycle, "mode");
+  if (im < 0) return;
+  for (const Row& r : rows_of(d, cycle)) {
+    const double t = static_cast<double>(r.frame) * core::kFramePeriod_s;
+    const double m = r.v[static_cast<std::size_t>(im)];
+    const bool gap = !ta.spans.empty() && ta.gap_between(ta.spans.back().t1, t);
+    if (ta.spans.empty() || m != ta.spans.back().mode || gap) {
+      if (!ta.spans.empty() && gap) ta.spans.back().t1 = ta.hold_until(ta.spans.back().t1, t);
+      if (!ta.spans.empty() && !gap) ta.spans.back().t1 = t;
+      ta.spans.push_back(ModeSpan{t, t, m});
+    } else {
+      ta.spans.back().t1 = t;
+    }
+  }
+}
+
+// The session at a glance: how long, in which modes, faults, the peaks a person looks for.
+std::string summary_section(const Decoded& d, const core::ParsedFormat* cycle, const TimeAxis& ta) {
+  std::vector<std::pair<std::string, std::string>> rows;
+  rows.emplace_back("logged", fmt("%.3f s to %.3f s (%.3f s)", ta.t0, ta.t1, ta.t1 - ta.t0));
+  std::uint64_t lost = 0;
+  for (const Dropout& x : d.dropouts) lost += x.lost;
+  rows.emplace_back("dropouts", d.dropouts.empty() ? std::string("none")
+                                                   : fmt("%zu (%" PRIu64 " frames of records lost)",
+                                                         d.dropouts.size(), lost));
+  auto count_of = [&](const char* message) {
+    const core::ParsedFormat* pf = find_format(d, message);
+    return pf == nullptr ? std::string("-") : std::to_string(rows_of(d, *pf).size());
+  };
+  rows.emplace_back("mode changes", count_of("mode_change"));
+  rows.emplace_back("events", count_of("event"));
+  rows.emplace_back("parameter changes", count_of("param_change"));
+  if (cycle != nullptr) {
+    const auto& cr = rows_of(d, *cycle);
+    if (!ta.spans.empty()) {
+      std::map<double, double> in_mode;  // mode value -> seconds
+      for (const ModeSpan& sp : ta.spans) in_mode[sp.mode] += sp.t1 - sp.t0;
+      std::string o;
+      for (const auto& [m, sec] : in_mode) {
+        o += (o.empty() ? "" : ", ") + mode_label(m) + fmt(" %.2f s", sec);
+      }
+      rows.emplace_back("time in each mode", o);
+    }
+    auto col = [&](const char* name) { return field_index(*cycle, name); };
+    // Fault flags: every bit seen, and when the first one was.
+    if (const int f = col("fault_flags"); f >= 0) {
+      std::uint32_t bits = 0;
+      double first = NAN;
+      for (const Row& r : cr) {
+        const double v = r.v[static_cast<std::size_t>(f)];
+        if (!is_u32(v) || v == 0.0) continue;
+        if (bits == 0) first = static_cast<double>(r.frame) * core::kFramePeriod_s;
+        bits |= static_cast<std::uint32_t>(v);
+      }
+      rows.emplace_back("fault flags seen",
+                        bits == 0 ? std::string("none")
+                                  : fault_label(bits) + fmt(", the first at %.3f s", first));
+    }
+    // The largest magnitude among the columns named by `names` (a trailing '*' is a family).
+    auto peak = [&](const char* label, std::initializer_list<const char*> names, const char* unit) {
+      double best = -1, at = 0;
+      std::string which;
+      for (const char* spec : names) {
+        for (int i : spec_columns(*cycle, spec)) {
+          for (const Row& r : cr) {
+            const double v = std::fabs(r.v[static_cast<std::size_t>(i)]);
+            if (std::isfinite(v) && v > best) {
+              best = v;
+              at = static_cast<double>(r.frame) * core::kFramePeriod_s;
+              which = cycle->fields[i].name;
+            }
+          }
+        }
+      }
+      if (best == 0) {
+        rows.emplace_back(label, fmt("0 %s throughout", unit));
+      } else if (best > 0) {
+        rows.emplace_back(label, fmt("%.4g %s (%s at %.3f s)", best, unit, which.c_str(), at));
+      }
+    };
+    peak("largest speed command", {"v_x_cmd"}, "m/s");
+    peak("largest haptic force", {"F_fmr_x"}, "N");
+    peak("largest haptic moment", {"M_fmr_z"}, "Nm");
+    peak("largest LRA torque", {"tau_lra_*"}, "Nm");
+    peak("largest FRA torque", {"tau_fra_*"}, "Nm");
+    // The base's path length, not across a dropout.
+    const int bx = col("base_x"), by = col("base_y");
+    if (bx >= 0 && by >= 0) {
+      double len = 0;
+      for (std::size_t i = 1; i < cr.size(); ++i) {
+        const double t0 = static_cast<double>(cr[i - 1].frame) * core::kFramePeriod_s;
+        const double t1 = static_cast<double>(cr[i].frame) * core::kFramePeriod_s;
+        const double dx =
+            cr[i].v[static_cast<std::size_t>(bx)] - cr[i - 1].v[static_cast<std::size_t>(bx)];
+        const double dy =
+            cr[i].v[static_cast<std::size_t>(by)] - cr[i - 1].v[static_cast<std::size_t>(by)];
+        const double step = std::hypot(dx, dy);
+        if (std::isfinite(step) && !ta.gap_between(t0, t1)) len += step;
+      }
+      rows.emplace_back("base path length", fmt("%.3f m", len));
+    }
+  }
+  std::string o = "<h2>summary</h2>\n<table id='summary'>";
+  for (const auto& [k, v] : rows) {
+    o += "<tr><th>" + html_escape(k) + "</th><td>" + html_escape(v) + "</td></tr>";
+  }
+  return o + "</table>\n";
+}
+
+// The cycle record: the map view, the mode timeline (spans from fill_mode_spans()) and the mode
 // changes, the grouped figures, the flags strip, then every column no figure took.
 void cycle_section(Page& page, const Decoded& d, const core::ParsedFormat& cycle, const LogMap* map,
                    TimeAxis& ta) {
@@ -1005,21 +1117,7 @@ void cycle_section(Page& page, const Decoded& d, const core::ParsedFormat& cycle
                       tracks, map, ta));
   }
 
-  const int im = column("mode");
-  if (im >= 0) {
-    const auto& m = col[static_cast<std::size_t>(im)];
-    // A span holds until the next mode change, or until a dropout: what the mode was while
-    // records were lost is not known.
-    for (std::size_t i = 0; i < m.size(); ++i) {
-      const bool gap = i > 0 && ta.gap_between(t[i - 1], t[i]);
-      if (ta.spans.empty() || m[i] != ta.spans.back().mode || gap) {
-        if (!ta.spans.empty()) ta.spans.back().t1 = gap ? ta.hold_until(t[i - 1], t[i]) : t[i];
-        ta.spans.push_back(ModeSpan{t[i], t[i], m[i]});
-      }
-    }
-    if (!ta.spans.empty()) ta.spans.back().t1 = t.back();
-    page.add(mode_timeline(ta));
-  }
+  if (column("mode") >= 0) page.add(mode_timeline(ta));  // ta.spans: fill_mode_spans()
   html += table_section(d, "mode changes", "mode_change");
 
   for (const FigureSpec& fs : cycle_figures()) {
@@ -1139,6 +1237,8 @@ int log_report(const std::string& path, const std::string& out) {
       " px. <code>harmoni log csv</code> writes every sample. Dashed lines in the time plots "
       "mark mode changes; grey bands mark dropouts (frames whose records were lost), and no "
       "line or span is drawn across one.</p>\n";
+  if (cycle != nullptr) fill_mode_spans(d, *cycle, ta);
+  html += summary_section(d, cycle, ta);
   if (cycle != nullptr) cycle_section(page, d, *cycle, has_map ? &map : nullptr, ta);
   html += table_section(d, "events", "event");
   html += table_section(d, "parameter changes", "param_change");

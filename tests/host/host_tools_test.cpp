@@ -850,5 +850,77 @@ TEST(LogTools, ReportMarksDropoutsAndDrawsNothingAcrossThem) {
   }
 }
 
+// The value of the report's summary row `name`.
+std::string summary_row(const std::string& page, const std::string& name) {
+  std::smatch m;
+  if (!std::regex_search(page, m, std::regex("<th>" + name + "</th><td>([^<]*)</td>"))) {
+    ADD_FAILURE() << "no summary row '" << name << "'";
+    return "";
+  }
+  return m[1];
+}
+
+// "NAV 26.50 s, ALIGN 1.87 s" -> the sum of the seconds.
+double mode_seconds(const std::string& row) {
+  double sum = 0;
+  static const std::regex sec("([0-9.]+) s");
+  for (std::sregex_iterator it(row.begin(), row.end(), sec), e; it != e; ++it) {
+    sum += std::stod((*it)[1]);
+  }
+  return sum;
+}
+
+TEST(LogTools, ReportSummaryAgreesWithTheCsvFiles) {
+  const std::string page = report_of(forced_mode_log(), "summary");
+  const std::string dir = temp_dir() + "/csv_summary";
+  ASSERT_EQ(run_cli("log csv " + forced_mode_log() + " -o " + dir).rc, 0);
+  const std::string cycle = read_text(dir + "/cycle.csv");
+  const auto t = csv_column(cycle, "t_s");
+  ASSERT_GT(t.size(), 100u);
+  // The mode changes of the forced run (MANIP, DROP, ..., NAV again), counted like the CSV.
+  const auto changes = csv_column(read_text(dir + "/mode_change.csv"), "frame");
+  EXPECT_GE(changes.size(), 2u);
+  EXPECT_EQ(summary_row(page, "mode changes"), std::to_string(changes.size()));
+  // Every logged second is in one mode: the times add up to the log's span.
+  const std::string modes = summary_row(page, "time in each mode");
+  EXPECT_NE(modes.find("NAV "), std::string::npos) << modes;
+  EXPECT_NE(modes.find("MANIP "), std::string::npos) << modes;
+  EXPECT_NEAR(mode_seconds(modes), std::stod(t.back()) - std::stod(t.front()), 0.03) << modes;
+  // The largest speed command and the base's path length, from the CSV.
+  double vmax = 0, len = 0;
+  const auto v = csv_column(cycle, "v_x_cmd_mps");
+  const auto x = csv_column(cycle, "base_x_m"), y = csv_column(cycle, "base_y_m");
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    vmax = std::max(vmax, std::fabs(std::stod(v[i])));
+    if (i > 0) {
+      len +=
+          std::hypot(std::stod(x[i]) - std::stod(x[i - 1]), std::stod(y[i]) - std::stod(y[i - 1]));
+    }
+  }
+  const std::string speed = summary_row(page, "largest speed command");
+  EXPECT_NEAR(std::stod(speed), vmax, 1e-3 * vmax + 1e-9) << speed;
+  EXPECT_NEAR(std::stod(summary_row(page, "base path length")), len, 1e-3) << len;
+  EXPECT_EQ(summary_row(page, "dropouts"), "none");
+  EXPECT_EQ(summary_row(page, "largest haptic force"), "0 N throughout");  // the trace has none
+  EXPECT_NE(summary_row(page, "fault flags seen").find("LRA state lost"), std::string::npos);
+}
+
+TEST(LogTools, ReportSummaryLeavesDropoutsOut) {
+  const std::string page = report_of(dropout_log(), "summary_dropout");
+  std::smatch m;
+  const std::string drop = summary_row(page, "dropouts");
+  ASSERT_TRUE(std::regex_search(drop, m, std::regex("^1 \\(([0-9]+) frames of records lost\\)$")))
+      << drop;
+  // The mode time stops at the dropout's start and resumes with the first record after it.
+  const std::string dir = temp_dir() + "/csv_summary_dropout";
+  ASSERT_EQ(run_cli("log csv " + dropout_log() + " -o " + dir).rc, 0);
+  const std::string csv = read_text(dir + "/dropouts.csv");
+  ASSERT_TRUE(std::regex_search(csv, m, std::regex("\n([0-9]+),[0-9]+,([0-9]+)\n"))) << csv;
+  const double gap_s = (std::stod(m[2]) - std::stod(m[1])) * 1e-3;
+  const auto t = csv_column(read_text(dir + "/cycle.csv"), "t_s");
+  const double span_s = std::stod(t.back()) - std::stod(t.front());
+  EXPECT_NEAR(mode_seconds(summary_row(page, "time in each mode")), span_s - gap_s, 0.03);
+}
+
 }  // namespace
 }  // namespace harmoni::e2e
