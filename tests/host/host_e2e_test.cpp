@@ -378,7 +378,8 @@ TEST(HostLinkTimeout, NothingListeningGivesAClearMessage) {
   ::close(fd);
   EXPECT_EQ(r.rc, 1);
   EXPECT_NE(r.out.find("no answer from 127.0.0.1"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("is harmoni-fw (or harmoni sim) running with --link"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("is harmoni-fw (or harmoni sim) running with --link"), std::string::npos)
+      << r.out;
 }
 
 class HostLinkPersistence : public ::testing::TestWithParam<TargetKind> {};
