@@ -922,5 +922,71 @@ TEST(LogTools, ReportSummaryLeavesDropoutsOut) {
   EXPECT_NEAR(mode_seconds(summary_row(page, "time in each mode")), span_s - gap_s, 0.03);
 }
 
+// Ten minutes of a made-up cycle message (mode, speed command) at 100 Hz with a burst of losses
+// at the start of every minute: for 3 s, one record in 30 is lost, so each burst's 10 dropouts
+// lie far less than a pixel apart (0.3 s; a pixel is about 0.9 s here).
+std::string many_dropouts_log() {
+  static constexpr core::FieldDesc kFields[] = {{"t", "s", core::FieldType::F64},
+                                                {"mode", "", core::FieldType::U8},
+                                                {"v_x_cmd", "mps", core::FieldType::F64}};
+  static constexpr core::LogFormat kCycle{1, "cycle", kFields, 3};
+  std::vector<std::uint8_t> file(core::kLogHeaderSize);
+  core::encode_log_header(1, file.data(), file.size());
+  std::uint8_t payload[core::kMaxBlockPayload];
+  core::LogRecordWriter w(payload, sizeof payload);
+  std::uint32_t seq = 0;
+  auto flush = [&] {
+    std::uint8_t blk[core::kMaxBlockPayload + core::kBlockOverhead];
+    const std::size_t n = core::encode_block(seq++, payload, w.size(), blk, sizeof blk);
+    file.insert(file.end(), blk, blk + n);
+    w = core::LogRecordWriter(payload, sizeof payload);
+  };
+  EXPECT_TRUE(w.write_format(kCycle));
+  flush();
+  for (std::uint64_t k = 0; k < 60000; ++k) {
+    if (w.size() + 64 > sizeof payload) flush();
+    const std::uint64_t frame = 10 * k;
+    const bool burst = k % 6000 < 300;
+    if (burst && k % 30 == 15) continue;  // lost
+    if (burst && k % 30 == 16) {
+      EXPECT_TRUE(w.write_dropout(frame - 10, 1));
+    }
+    w.begin_data(kCycle, frame);
+    w.f64(static_cast<double>(frame) * 1e-3);
+    w.u8(1);
+    w.f64(0.3 * std::sin(static_cast<double>(k) * 0.01));
+    EXPECT_TRUE(w.end());
+  }
+  flush();
+  const std::string path = temp_dir() + "/many_dropouts.hlog";
+  write_bytes(path, std::vector<unsigned char>(file.begin(), file.end()));
+  return path;
+}
+
+TEST(LogTools, ReportMergesDropoutsLessThanAPixelApart) {
+  const std::string log = many_dropouts_log();
+  auto r = run_cli("log info " + log);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("dropouts 100 (100 frames of records lost)"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("... 90 more in dropouts.csv"), std::string::npos) << r.out;
+  const std::string page = report_of(log, "many_dropouts");
+  const std::string speed = figure(page, "speed-commands");
+  const auto bands = rects_x(speed, "<rect class='gap'");
+  // A burst's dropouts share one band, which says how many it stands for; the bursts, a minute
+  // apart, keep their own.
+  ASSERT_EQ(bands.size(), 10u);
+  for (std::size_t i = 1; i < bands.size(); ++i) {
+    EXPECT_NEAR(bands[i].first - bands[i - 1].first, 60.0 * 680.0 / 599.99, 1.0);
+  }
+  std::size_t tens = 0;
+  for (std::size_t at = speed.find("<title>10 dropouts: 10 frames of records lost from frame ");
+       at != std::string::npos; at = speed.find("<title>10 dropouts: ", at + 1)) {
+    ++tens;
+  }
+  EXPECT_EQ(tens, 10u);
+  // The line still breaks at every dropout.
+  EXPECT_EQ(path_pieces(speed, "class='s' data-col='v_x_cmd_mps'").size(), 101u);
+}
+
 }  // namespace
 }  // namespace harmoni::e2e
