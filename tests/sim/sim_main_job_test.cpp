@@ -11,6 +11,7 @@
 
 #include "hal/replay/replay_runner.hpp"
 #include "hal/replay/trace_file.hpp"
+#include "hal/sim/map_loader.hpp"
 #include "hal/sim/runner/sim_runner.hpp"
 #include "hal/sim/scenario.hpp"
 
@@ -146,6 +147,26 @@ TEST(Scenario, BadFilesGetAnErrorNamingLineAndField) {
   EXPECT_EQ(parse_error("[start]\nx = 1\n"), "the scenario has no name (name = \"...\")");
   Scenario s;
   EXPECT_NE(load_scenario("/no/such/file.toml", s).find("cannot open scenario"), std::string::npos);
+}
+
+TEST(Scenario, WrittenMapReadsBackCellForCellAndBadPathsSayWhy) {
+  auto built = std::make_unique<nav::OccupancyGrid>();
+  ASSERT_EQ(scenario_map(paper_scenario(), *built), "");
+  const std::string yaml = ::testing::TempDir() + "harmoni_written_map.yaml";
+  ASSERT_EQ(write_ros_map(*built, yaml), "");
+  auto back = std::make_unique<nav::OccupancyGrid>();
+  const MapLoadResult r = load_ros_map(yaml, *back);
+  ASSERT_TRUE(r.ok) << r.error;
+  ASSERT_EQ(back->geometry.width, built->geometry.width);
+  ASSERT_EQ(back->geometry.height, built->geometry.height);
+  EXPECT_EQ(back->cells, built->cells);
+  EXPECT_DOUBLE_EQ(back->geometry.resolution_m, built->geometry.resolution_m);
+  const std::string e = write_ros_map(*built, "/no/such/dir/map.yaml");
+  EXPECT_NE(e.find("cannot write '/no/such/dir/map.pgm.tmp': No such file or directory"),
+            std::string::npos)
+      << e;
+  std::remove(yaml.c_str());
+  std::remove((::testing::TempDir() + "harmoni_written_map.pgm").c_str());
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "firmware/modes/mode_machine.hpp"
 #include "firmware/modes/poses.hpp"
 #include "generated/panda_kinematics.hpp"
+#include "hal/common/atomic_file.hpp"
 #include "hal/posix/log_writer.hpp"
 #include "hal/posix/rt_runner.hpp"
 #include "hal/replay/replay_runner.hpp"
@@ -96,24 +97,25 @@ std::string write_ros_map(const nav::OccupancyGrid& grid, const std::string& yam
   const std::string dir = slash == std::string::npos ? "" : yaml_path.substr(0, slash + 1);
   const std::string pgm_name = base + ".pgm";
   const nav::GridGeometry& g = grid.geometry;
-  std::FILE* p = std::fopen((dir + pgm_name).c_str(), "wb");
-  if (p == nullptr) return "cannot write '" + dir + pgm_name + "'";
-  std::fprintf(p, "P5\n%d %d\n255\n", g.width, g.height);
+  // Both files through AtomicFile: a failed write leaves neither half-written.
+  AtomicFile p;
+  if (std::string e = p.open(dir + pgm_name); !e.empty()) return e;
+  std::fprintf(p.file(), "P5\n%d %d\n255\n", g.width, g.height);
   for (int row = 0; row < g.height; ++row) {  // the image's first row is the map's top
     const int cy = g.height - 1 - row;
     for (int cx = 0; cx < g.width; ++cx) {
       const std::uint8_t v = grid.at(cx, cy);
-      std::fputc(v == nav::kOccOccupied ? 0 : (v == nav::kOccFree ? 254 : 205), p);
+      std::fputc(v == nav::kOccOccupied ? 0 : (v == nav::kOccFree ? 254 : 205), p.file());
     }
   }
-  const bool ok = std::fclose(p) == 0;
-  std::FILE* y = std::fopen(yaml_path.c_str(), "w");
-  if (!ok || y == nullptr) return "cannot write '" + yaml_path + "'";
-  std::fprintf(y,
+  if (std::string e = p.commit(); !e.empty()) return e;
+  AtomicFile y;
+  if (std::string e = y.open(yaml_path); !e.empty()) return e;
+  std::fprintf(y.file(),
                "image: %s\nresolution: %.6f\norigin: [%.6f, %.6f, 0.0]\nnegate: 0\n"
                "occupied_thresh: 0.65\nfree_thresh: 0.196\n",
                pgm_name.c_str(), g.resolution_m, g.origin_x_m, g.origin_y_m);
-  return std::fclose(y) == 0 ? std::string() : "cannot write '" + yaml_path + "'";
+  return y.commit();
 }
 
 namespace {
