@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <regex>
 #include <sstream>
@@ -76,21 +77,30 @@ std::shared_ptr<const nav::OccupancyGrid> room_map() {
 }
 const nav::Pose2 kRoomGoal{4.5, 2.0, 1.0};
 
-// The committed trace's inputs with room_map() and kRoomGoal in its init, replayed to a log.
+// The committed trace's inputs, each through `edit`, with room_map() and kRoomGoal in its init,
+// replayed to the log NAME.hlog.
+std::string room_replay(const std::string& name,
+                        const std::function<void(std::size_t, app::CycleInput&)>& edit) {
+  hal::Trace t;
+  EXPECT_EQ(hal::load_trace(kTrace, t), "");
+  hal::TraceWriter w;
+  w.set_init(hal::TraceInit{room_map(), true, kRoomGoal});
+  for (std::size_t f = 0; f < t.frames.size(); ++f) {
+    app::CycleInput in = t.frames[f];
+    edit(f, in);
+    w.append(in);
+  }
+  const std::string trace = temp_dir() + "/" + name + ".trace";
+  EXPECT_EQ(w.save(trace), "");
+  const std::string p = temp_dir() + "/" + name + ".hlog";
+  const auto r = run_cli("replay " + trace + " --out " + p);
+  EXPECT_EQ(r.rc, 0) << r.out;
+  return p;
+}
+
+// The committed trace as it is, in the room.
 std::string map_log() {
-  static const std::string path = [] {
-    hal::Trace t;
-    EXPECT_EQ(hal::load_trace(kTrace, t), "");
-    hal::TraceWriter w;
-    w.set_init(hal::TraceInit{room_map(), true, kRoomGoal});
-    for (const auto& in : t.frames) w.append(in);
-    const std::string trace = temp_dir() + "/room.trace";
-    EXPECT_EQ(w.save(trace), "");
-    const std::string p = temp_dir() + "/room.hlog";
-    const auto r = run_cli("replay " + trace + " --out " + p);
-    EXPECT_EQ(r.rc, 0) << r.out;
-    return p;
-  }();
+  static const std::string path = room_replay("room", [](std::size_t, app::CycleInput&) {});
   return path;
 }
 
@@ -98,24 +108,10 @@ std::string map_log() {
 // frame 3500 (the request held for 20 frames each time), in the room. The trace's own keys
 // press o at 1.45 s, so MANIP goes on to DROP in between.
 std::string forced_mode_log() {
-  static const std::string path = [] {
-    hal::Trace t;
-    EXPECT_EQ(hal::load_trace(kTrace, t), "");
-    hal::TraceWriter w;
-    w.set_init(hal::TraceInit{room_map(), true, kRoomGoal});
-    for (std::size_t f = 0; f < t.frames.size(); ++f) {
-      app::CycleInput in = t.frames[f];
-      if (f >= 1000 && f < 1020) in.force_mode = 2;
-      if (f >= 3500 && f < 3520) in.force_mode = 1;
-      w.append(in);
-    }
-    const std::string trace = temp_dir() + "/forced.trace";
-    EXPECT_EQ(w.save(trace), "");
-    const std::string p = temp_dir() + "/forced.hlog";
-    const auto r = run_cli("replay " + trace + " --out " + p);
-    EXPECT_EQ(r.rc, 0) << r.out;
-    return p;
-  }();
+  static const std::string path = room_replay("forced", [](std::size_t f, app::CycleInput& in) {
+    if (f >= 1000 && f < 1020) in.force_mode = 2;
+    if (f >= 3500 && f < 3520) in.force_mode = 1;
+  });
   return path;
 }
 
