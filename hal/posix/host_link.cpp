@@ -346,10 +346,11 @@ bool HostLinkServer::Impl::authenticate(const link::FrameView& f, const sockaddr
   const char* what = link::msg_type_name(f.h.type);
   if (cfg.key == nullptr) {
     ++counters.auth_refused;
-    send_error(peer, f.h, ErrorCode::kNoKey,
-               std::string(what) +
-                   " refused: this harmoni-fw was started without --key, so nothing can be "
-                   "changed over the link");
+    send_error(
+        peer, f.h, ErrorCode::kNoKey,
+        std::string(what) +
+            " refused: this target (harmoni-fw or harmoni sim) was started without --key, so "
+            "nothing can be changed over the link");
     return false;
   }
   if (f.mac == nullptr) {
@@ -357,7 +358,7 @@ bool HostLinkServer::Impl::authenticate(const link::FrameView& f, const sockaddr
     send_error(peer, f.h, ErrorCode::kNeedsAuth,
                std::string(what) +
                    " changes the target and must be authenticated: give --key FILE (the key "
-                   "harmoni-fw was started with)");
+                   "the target was started with)");
     return false;
   }
   Session* s = nullptr;
@@ -376,7 +377,7 @@ bool HostLinkServer::Impl::authenticate(const link::FrameView& f, const sockaddr
     send_error(peer, f.h, ErrorCode::kBadMac,
                std::string(what) +
                    " refused: authentication failed, the key does not match the one "
-                   "harmoni-fw was started with (check --key)");
+                   "the target was started with (check --key)");
     return false;
   }
   if (f.h.seq <= s->last_seq) {
