@@ -12,4 +12,7 @@ target_include_directories(harmoni_firmware PUBLIC ${PROJECT_SOURCE_DIR})
 # libccd (Debian libccd-dev, and libccd-dev:arm64 for the cross build): convex collision of the
 # base footprint in firmware/nav; only its allocation-free GJK/MPR calls are used.
 find_package(ccd REQUIRED CONFIG)
-target_link_libraries(harmoni_firmware PUBLIC harmoni_fw_flags harmoni_generated Eigen3::Eigen ccd)
+# -fno-exceptions -fno-rtti apply to the core alone (PRIVATE); the host tools and tests that link
+# it keep exceptions and get only the shared determinism flags.
+target_link_libraries(harmoni_firmware PRIVATE harmoni_fw_flags
+                      PUBLIC harmoni_flags harmoni_generated Eigen3::Eigen ccd)

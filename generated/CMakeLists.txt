@@ -4,4 +4,6 @@
 # Eigen unvectorised).
 add_library(harmoni_generated STATIC panda_kinematics.cpp)
 target_include_directories(harmoni_generated PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(harmoni_generated PUBLIC harmoni_fw_flags Eigen3::Eigen)
+# The firmware flags (no exceptions, no RTTI) stay on these sources; users get only the shared
+# determinism flags.
+target_link_libraries(harmoni_generated PRIVATE harmoni_fw_flags PUBLIC harmoni_flags Eigen3::Eigen)

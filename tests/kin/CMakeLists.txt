@@ -42,7 +42,7 @@ add_custom_command(
   VERBATIM)
 add_library(harmoni_test_chain_kinematics STATIC ${TEST_CHAIN_OUT}.cpp)
 target_include_directories(harmoni_test_chain_kinematics PUBLIC ${CMAKE_CURRENT_BINARY_DIR}/gen)
-target_link_libraries(harmoni_test_chain_kinematics PUBLIC harmoni_fw_flags Eigen3::Eigen)
+target_link_libraries(harmoni_test_chain_kinematics PRIVATE harmoni_fw_flags PUBLIC harmoni_flags Eigen3::Eigen)
 
 add_executable(harmoni_kin_kdl_tests kdl_compare_test.cpp urdf_facts_test.cpp)
 target_link_libraries(harmoni_kin_kdl_tests PRIVATE harmoni_test_support harmoni_kdl_oracle

@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,20 @@
 
 namespace harmoni::hal {
 namespace {
+
+// The firmware's -fno-exceptions -fno-rtti stay on the core (toolchain/flags.cmake): the HAL and
+// the tests that link it are built with exceptions, so host libraries that throw can be used here.
+TEST(BuildFlags, HostSideCodeLinkingTheCoreKeepsExceptionsAndRtti) {
+  bool caught = false;
+  try {
+    throw std::runtime_error("thrown beside the core");
+  } catch (const std::runtime_error& e) {
+    caught = std::string(e.what()) == "thrown beside the core";
+  }
+  EXPECT_TRUE(caught);
+  const std::exception& base = std::runtime_error("x");
+  EXPECT_NE(dynamic_cast<const std::runtime_error*>(&base), nullptr);
+}
 
 std::vector<std::uint8_t> read_file(const std::string& path) {
   std::ifstream f(path, std::ios::binary);
