@@ -3,6 +3,7 @@
 # plant, which needs host packages, lives in hal/sim/mujoco/ and is built with the host tools.
 file(GLOB HARMONI_HAL_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/loop/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/replay/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/posix/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/socketcan/*.cpp

@@ -1,6 +1,7 @@
 #include "firmware/core/panic.hpp"
 
-// DESIGN §3: the core is built without exceptions or RTTI (toolchain/flags.cmake, harmoni_fw_flags).
+// DESIGN §3: the core is built without exceptions or RTTI (toolchain/flags.cmake,
+// harmoni_fw_flags).
 #if defined(__cpp_exceptions) || defined(__GXX_RTTI)
 #error "the firmware core must be compiled with -fno-exceptions -fno-rtti"
 #endif

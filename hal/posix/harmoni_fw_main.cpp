@@ -18,11 +18,11 @@
 #include <vector>
 
 #include "firmware/app/controller.hpp"
+#include "hal/loop/frame_loop.hpp"
 #include "hal/posix/link_setup.hpp"
-#include "hal/posix/log_writer.hpp"
 #include "hal/posix/rt_runner.hpp"
 #include "hal/replay/replay_runner.hpp"
-#include "hal/replay/synthetic_input.hpp"
+#include "hal/replay/worlds.hpp"
 
 namespace {
 
@@ -94,66 +94,27 @@ int replay(const std::string& trace_path, const std::string& log_path) {
 }
 
 int synthetic(double seconds, const SyntheticOptions& opt) {
-  RtConfig cfg;
   auto ctl = std::make_unique<harmoni::app::Controller>();
-  auto in = std::make_unique<harmoni::app::CycleInput>();
-  auto out = std::make_unique<harmoni::app::CycleOutput>();
-  harmoni::hal::SyntheticInput gen(opt.seed, /*param_commits=*/false);
-  harmoni::hal::MonotonicClock clock;
-  ctl->executive().set_timing_hook(&clock);
-
-  const harmoni::hal::LinkSay say = harmoni::hal::print_say("harmoni-fw", stdout);
-  harmoni::hal::TargetLink link;
-  std::string err = link.load({opt.link, opt.key_path, opt.params_path, opt.log_path}, say);
-  if (!err.empty()) {
-    std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
-    return 2;
-  }
-  err = link.apply_params(*ctl, *in, *out, nullptr, say);
-  if (!err.empty()) {
-    std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
-    return 1;
-  }
-
-  harmoni::hal::LogFileWriter log;
-  if (!opt.log_path.empty()) {
-    err = log.open(opt.log_path, *ctl, harmoni::hal::build_id());
-    if (!err.empty()) {
-      std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
-      return 1;
-    }
-    log.start_thread();
-  }
-  err = link.open(*ctl, say);
-  if (!err.empty()) {
-    std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
-    return 1;
-  }
-  harmoni::hal::HostLinkServer* server = link.server();
+  harmoni::hal::SyntheticWorld world(opt.seed);
+  harmoni::hal::LoopOptions lo;
+  lo.pacing = harmoni::hal::Pacing::kRealTime;
+  lo.max_frames = static_cast<std::uint64_t>(seconds * 1000.0);
+  lo.log_path = opt.log_path;
+  lo.link = {opt.link, opt.key_path, opt.params_path, {}};
+  lo.say = harmoni::hal::print_say("harmoni-fw", stdout);
+  lo.linger_s = opt.linger_s;
+  lo.stop = [] { return g_stop != 0; };
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-
-  print_setup(harmoni::hal::setup_realtime(cfg));
-  const auto frames = static_cast<std::uint64_t>(seconds * 1000.0);
-  std::uint64_t prev_ns = 0;
-  std::uint64_t late_wakeups = 0;
-  const auto st = harmoni::hal::run_periodic(cfg, frames, [&](std::uint64_t) {
-    if (g_stop != 0) return false;
-    // A wake-up more than two periods after the previous one missed a deadline (telemetry).
-    const std::uint64_t now = clock.now_ns();
-    if (prev_ns != 0 && now - prev_ns > 2 * static_cast<std::uint64_t>(cfg.period_ns)) {
-      ++late_wakeups;
-    }
-    prev_ns = now;
-    gen.next(*in);
-    if (server) server->frame_input(*in);
-    ctl->step(*in, *out);
-    log.push(*out);
-    if (server) server->frame_output(*out, *ctl, {log.dropped_frames(), late_wakeups, nullptr});
-    return true;
-  });
-  const std::string close_err = log.close();
-  link.finish(opt.linger_s, [] { return g_stop != 0; });
+  const harmoni::hal::LoopResult r = harmoni::hal::run_frames(*ctl, world, lo);
+  if (!r.started) {
+    std::fprintf(stderr, "harmoni-fw: %s\n", r.error.c_str());
+    return r.error_status;
+  }
+  harmoni::hal::RunStats st;
+  st.frames = r.frames;
+  st.overruns = r.missed_deadlines;
+  st.latency = r.latency;
   print_latency(st);
   const auto& ex = ctl->executive();
   for (std::size_t i = 0; i < ex.task_count(); ++i) {
@@ -162,10 +123,10 @@ int synthetic(double seconds, const SyntheticOptions& opt) {
                 ex.stats(i).overruns);
   }
   std::printf("faults 0x%08x  log dropped frames %" PRIu64 "  late wake-ups %" PRIu64 "\n",
-              out->telemetry.fault_flags, log.dropped_frames(), late_wakeups);
-  if (server) std::printf("%s\n", link.counters_line().c_str());
-  if (!close_err.empty()) {
-    std::fprintf(stderr, "harmoni-fw: %s\n", close_err.c_str());
+              world.fault_flags(), r.log_dropped_frames, r.late_wakeups);
+  if (!r.link_counters.empty()) std::printf("%s\n", r.link_counters.c_str());
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "harmoni-fw: %s\n", r.error.c_str());
     return 1;
   }
   return 0;
@@ -225,9 +186,10 @@ int main(int argc, char** argv) {
   }
   if (mode == "--replay") return replay(mode_arg, log_path);
   if (mode == "--jitter-test" || mode == "--synthetic") {
-    if (!harmoni::hal::parse_duration_s(mode_arg.c_str(), seconds)) {
+    if (!harmoni::hal::parse_run_length_s(mode_arg.c_str(), seconds)) {
       std::fprintf(stderr,
-                   "harmoni-fw: %s needs a duration in seconds (0 < s <= 86400), got '%s'\n",
+                   "harmoni-fw: %s needs a duration in seconds (0.001 <= s <= 86400: at least "
+                   "one frame), got '%s'\n",
                    mode.c_str(), mode_arg.c_str());
       return 2;
     }

@@ -32,6 +32,10 @@ bool parse_duration_s(const char* text, double& seconds) {
   return errno == 0 && end != text && *end == '\0' && seconds > 0.0 && seconds <= 86400.0;
 }
 
+bool parse_run_length_s(const char* text, double& seconds) {
+  return parse_duration_s(text, seconds) && seconds >= 0.001;
+}
+
 std::string TargetLink::load(const LinkOptions& opt, const LinkSay& say) {
   opt_ = opt;
   if (!opt.key_path.empty() && opt.link.empty()) {

@@ -30,6 +30,9 @@ LinkSay print_say(const char* program, std::FILE* info);
 
 // A command-line duration such as --linger: seconds, 0 < s <= 86400.
 bool parse_duration_s(const char* text, double& seconds);
+// A run length such as --synthetic or --max-time: a duration of at least one 1 ms frame, so that
+// a run never rounds to zero frames (which the frame loop reads as "no limit").
+bool parse_run_length_s(const char* text, double& seconds);
 
 class TargetLink {
  public:

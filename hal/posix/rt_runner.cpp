@@ -84,9 +84,11 @@ RunStats run_periodic(const RtConfig& cfg, std::uint64_t max_frames,
     deadline += cfg.period_ns;
     if (done > deadline) {
       ++st.overruns;
-      // Skip the deadlines already missed instead of running a burst of late frames.
-      const std::int64_t missed = (done - deadline) / cfg.period_ns + 1;
-      deadline += missed * cfg.period_ns;
+      if (!cfg.catch_up) {
+        // Skip the deadlines already missed instead of running a burst of late frames.
+        const std::int64_t missed = (done - deadline) / cfg.period_ns + 1;
+        deadline += missed * cfg.period_ns;
+      }
     }
     if (!more) break;
   }

@@ -15,6 +15,11 @@ struct RtConfig {
   int priority = 80;  // SCHED_FIFO priority
   std::int64_t period_ns = 1000000;
   bool lock_memory = true;
+  // A frame that ends after the next deadline: skip the deadlines already missed (false, the
+  // target's policy: no burst of late frames), or run the missed frames back to back until the
+  // loop is on time again (true: for a world whose devices run in wall-clock time while the core
+  // integrates their feedback per frame, such as the base over a real CAN bus).
+  bool catch_up = false;
 };
 
 // What setting up real-time scheduling achieved; warnings are for the operator, not fatal.

@@ -159,8 +159,10 @@ int cmd_sim(int argc, char** argv) {
       }
     } else if (a == "--max-time" && v) {
       ++i;
-      if (!hal::parse_duration_s(v, max_time_s)) {
-        std::fprintf(stderr, "harmoni sim: --max-time needs seconds (0 < s <= 86400), got '%s'\n",
+      if (!hal::parse_run_length_s(v, max_time_s)) {
+        std::fprintf(stderr,
+                     "harmoni sim: --max-time needs seconds (0.001 <= s <= 86400: at least one "
+                     "frame), got '%s'\n",
                      v);
         return 2;
       }

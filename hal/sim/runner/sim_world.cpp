@@ -1,0 +1,269 @@
+#include "hal/sim/runner/sim_world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iterator>
+
+#include "firmware/modes/poses.hpp"
+#include "generated/panda_kinematics.hpp"
+#include "hal/sim/mujoco/arm_plant.hpp"
+#include "hal/socketcan/socketcan_bus.hpp"
+
+namespace harmoni::hal {
+namespace {
+
+using modes::Mode;
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kFraMountX_m = 0.62;  // FRA link0 on the Hunter's deck, ahead of the rear axle
+constexpr double kFraMountY_m = -0.25;
+constexpr double kPregraspAhead_m = 0.32;
+constexpr std::uint32_t kScanEveryFrames = 143;   // ~7 Hz
+constexpr std::uint32_t kMarkerEveryFrames = 33;  // ~30 Hz
+constexpr std::uint32_t kPoseEveryFrames = 100;   // localisation at 10 Hz
+
+sim::SceneConfig scene_for(const Scenario& sc) {
+  sim::SceneConfig c;
+  c.fra_mount_x_m = kFraMountX_m;
+  c.fra_mount_y_m = kFraMountY_m;
+  c.bin_x_m = kFraMountX_m - 0.198;  // under the TCP at the bin pose (scene_mjcf.hpp)
+  c.bin_y_m = kFraMountY_m + 0.580;
+  c.stand_x_m = sc.object_x_m;
+  c.stand_y_m = sc.object_y_m;
+  c.stand_height_m = sc.object_z_m;
+  c.base_x_m = sc.start_x_m;
+  c.base_y_m = sc.start_y_m;
+  c.base_yaw_rad = sc.start_yaw_rad;
+  return c;
+}
+
+Eigen::Vector3d world_to_frame(const sim::FramePose& f, const Eigen::Vector3d& w) {
+  return f.R.transpose() * (w - f.p);
+}
+
+OperatorConfig operator_config(const SimOptions& opt) {
+  OperatorConfig c;
+  c.distraction = opt.condition == SimCondition::kDistraction;
+  return c;
+}
+
+}  // namespace
+
+void pregrasp_pose(const Scenario& sc, double& x_m, double& y_m, double& yaw_rad) {
+  // Facing +x at the object (the paper's room: the object faces the start).
+  yaw_rad = 0.0;
+  x_m = sc.object_x_m - kPregraspAhead_m - kFraMountX_m;
+  y_m = sc.object_y_m - kFraMountY_m;
+}
+
+SimWorld::SimWorld(const SimOptions& opt)
+    : opt_(opt),
+      sc_(opt.scenario),
+      plant_(std::make_unique<sim::ArmPlant>()),
+      grid_(std::make_shared<nav::OccupancyGrid>()),
+      op_(opt.scenario, operator_config(opt), opt.seed),
+      rng_(opt.seed * 7919u + 17u),
+      debug_(std::getenv("HARMONI_SIM_DEBUG") != nullptr) {
+  gen::panda::Pose home;
+  gen::panda::Jacobian J;
+  gen::panda::pose_jacobian_flange(arm::to_vec7(modes::kLraHome_rad), home, J);
+  home_p_ = home.p;
+  home_R_ = home.R;
+  bus_pose_ = sim::Pose2D{sc_.start_x_m, sc_.start_y_m, sc_.start_yaw_rad};
+}
+
+SimWorld::~SimWorld() = default;
+
+std::string SimWorld::setup() {
+  if (std::string e = plant_->load("", scene_for(sc_)); !e.empty()) return e;
+  if (std::string e = scenario_map(sc_, *grid_); !e.empty()) return e;
+  emu_.set_pose(sim::Pose2D{sc_.start_x_m, sc_.start_y_m, sc_.start_yaw_rad});
+  if (!opt_.base_can.empty()) {
+    // The base over a real CAN bus: frames go out and come in through SocketCAN.
+    bus_ = std::make_unique<SocketCanBus>(
+        opt_.base_can,
+        std::vector<std::uint32_t>(std::begin(kHunterFeedbackIds), std::end(kHunterFeedbackIds)));
+    if (bus_->open() != CanOpenError::kNone) {
+      return "cannot use CAN interface '" + opt_.base_can + "': " + bus_->last_error();
+    }
+  }
+  plant_->set_base_pose(sc_.start_x_m, sc_.start_y_m, sc_.start_yaw_rad);
+  plant_->set_object_position(sc_.object_x_m, sc_.object_y_m, sc_.object_z_m + 0.02);
+  return {};
+}
+
+std::string SimWorld::init(app::Controller& ctl, TraceInit& init) {
+  if (const char* e = ctl.set_map(*grid_)) return std::string("the planner refused the map: ") + e;
+  nav::Pose2 goal;
+  pregrasp_pose(sc_, goal.x_m, goal.y_m, goal.yaw_rad);
+  ctl.set_goal(goal);
+  init = TraceInit{grid_, true, goal};
+  return {};
+}
+
+const CanStats* SimWorld::bus_stats() const { return bus_ ? &bus_->stats() : nullptr; }
+
+std::uint64_t SimWorld::plant_collisions() const { return plant_->collision_count(); }
+
+bool SimWorld::read(std::uint64_t f, app::CycleInput& ci) {
+  ci.lra = plant_->lra_state();
+  ci.fra = plant_->fra_state();
+  ci.gripper = plant_->gripper_state();
+  if (bus_) {
+    bus_->service();
+    core::CanFrame rx[app::kMaxCanRx];
+    const std::size_t n = bus_->receive(rx, app::kMaxCanRx);
+    for (std::size_t i = 0; i < n; ++i) (void)ci.can_rx.try_push_back(rx[i]);
+  } else {
+    for (const auto& fr : emu_tx_) (void)ci.can_rx.try_push_back(fr);
+  }
+  const sim::Pose2D bp = bus_ ? bus_pose_ : emu_.pose();
+  if (f % kScanEveryFrames == 0) {
+    ci.has_scan = true;
+    simulate_scan(sc_, lidar_, bp.x_m, bp.y_m, bp.yaw_rad, rng_, ci.scan);
+  }
+  if (f % kMarkerEveryFrames == 0) {
+    const sim::FramePose cam = plant_->fra_camera_pose();
+    double p[3] = {cam.p.x(), cam.p.y(), cam.p.z()};
+    double R[9];
+    for (int r = 0; r < 3; ++r) {
+      for (int c = 0; c < 3; ++c) R[3 * r + c] = cam.R(r, c);
+    }
+    ci.has_marker = simulate_marker(sc_, camera_, p, R, rng_, ci.marker);
+  }
+  // Localisation: ground truth from the emulator every 100 ms. With a real bus the world knows
+  // only where the base started (as a lab sets the initial pose); the core dead-reckons from
+  // there on its own 0x221 feedback.
+  if (bus_ ? f == 0 : f % kPoseEveryFrames == 0) {
+    ci.has_base_pose = true;
+    ci.base_pose = app::BasePose{bp.x_m, bp.y_m, bp.yaw_rad};
+  }
+  if (f == 0 && opt_.condition == SimCondition::kNoHaptic) {
+    ci.params.commit_id = 1;
+    ci.params.items.push_back(
+        {static_cast<std::uint16_t>(core::ParamId::kHapticEnabled), {core::ParamType::Bool, 0.0}});
+  }
+
+  // The operator sees the robots (cameras, the leader in the hand) and acts.
+  OperatorView view;
+  view.mode = mode_;
+  view.base_x_m = bp.x_m;
+  view.base_y_m = bp.y_m;
+  view.base_yaw_rad = bp.yaw_rad;
+  view.base_v_mps = bus_ ? bus_speed_mps_ : emu_.speed_mps();
+  gen::panda::Pose lra_fl;
+  gen::panda::Jacobian J_lra;
+  gen::panda::pose_jacobian_flange(arm::to_vec7(ci.lra.q_rad), lra_fl, J_lra);
+  const arm::Vec6 twist = J_lra * arm::to_vec7(ci.lra.dq_radps);
+  view.lra_p = lra_fl.p;
+  view.lra_R = lra_fl.R;
+  view.lra_v = twist.head<3>();
+  view.lra_w = twist.tail<3>();
+  view.home_p = home_p_;
+  view.home_R = home_R_;
+  const sim::FramePose fra_base = plant_->arm_base_pose(sim::Arm::kFra);
+  view.fra_tcp = world_to_frame(fra_base, plant_->fra_tcp_pose().p);
+  view.object = world_to_frame(fra_base, plant_->object_position());
+  view.object_held = plant_->object_held();
+  act_ = op_.act(view);
+  if (debug_ && f % 2000 == 0 && mode_ != static_cast<std::uint8_t>(Mode::Nav)) {
+    std::fprintf(stderr, "t %.1f %s tcp (%.3f %.3f %.3f) obj (%.3f %.3f %.3f) held %d grip %.3f\n",
+                 static_cast<double>(f) / 1000.0, modes::mode_name(static_cast<Mode>(mode_)),
+                 view.fra_tcp.x(), view.fra_tcp.y(), view.fra_tcp.z(), view.object.x(),
+                 view.object.y(), view.object.z(), view.object_held ? 1 : 0,
+                 plant_->gripper_width_m());
+  }
+  ci.keys = act_.keys;
+  return true;
+}
+
+void SimWorld::write(std::uint64_t f, const app::CycleInput& in, const app::CycleOutput& out,
+                     const app::Controller& ctl) {
+  (void)in;
+  // The world answers: the base over CAN, the arms in MuJoCo.
+  if (bus_) {
+    for (const core::CanFrame& fr : out.can_tx) (void)bus_->send(fr);
+    bus_pose_ = out.telemetry.base;
+    bus_speed_mps_ = ctl.base_status().measured.v_x_mps;
+  } else {
+    emu_tx_.clear();
+    emu_.step(out.can_tx.data(), out.can_tx.size(), emu_tx_);
+  }
+  const sim::Pose2D nb = bus_ ? bus_pose_ : emu_.pose();
+  const double base_speed = bus_ ? bus_speed_mps_ : emu_.speed_mps();
+  plant_->set_base_pose(nb.x_m, nb.y_m, nb.yaw_rad);
+  plant_->step_wrench(out.tau_lra_Nm, out.tau_fra_Nm, out.gripper.close, act_.wrench_array());
+  mode_ = out.telemetry.mode;
+
+  measure(f, out, ctl, nb, base_speed);
+  if (opt_.progress && f % 10000 == 0) {
+    char line[200];
+    std::snprintf(line, sizeof line,
+                  "t %6.1f s  %-6s  base (%5.2f, %5.2f, %4.0f deg)  v %5.2f m/s  planner %s",
+                  static_cast<double>(f) / 1000.0, modes::mode_name(ctl.mode()), nb.x_m, nb.y_m,
+                  nb.yaw_rad * 180.0 / kPi, base_speed,
+                  nav::nav_status_name(ctl.planner().status()));
+    opt_.progress(line);
+  }
+  if (plant_->unstable()) {
+    finished_ = true;
+    outcome_ = "the MuJoCo simulation became unstable";
+  } else if (dropped_once_ && plant_->object_in_bin() && ctl.mode() == Mode::Nav) {
+    finished_ = completed_ = true;
+    outcome_ = "object in the bin, leader back in navigation";
+  }
+}
+
+void SimWorld::measure(std::uint64_t f, const app::CycleOutput& out, const app::Controller& ctl,
+                       const sim::Pose2D& nb, double base_speed) {
+  const Mode m = ctl.mode();
+  if (m != last_mode_) {
+    if (debug_) {
+      std::fprintf(stderr, "t %.3f mode %s -> %s\n", static_cast<double>(f) / 1000.0,
+                   modes::mode_name(last_mode_), modes::mode_name(m));
+    }
+    ++m_.mode_changes;
+    if (m == Mode::Drop) dropped_once_ = true;
+    last_mode_ = m;
+  }
+  (m == Mode::Nav ? m_.nav_frames : m_.manip_frames) += 1;
+  const double clear = footprint_clearance(sc_, nb.x_m, nb.y_m, nb.yaw_rad);
+  m_.min_clear_m = std::min(m_.min_clear_m, clear);
+  const bool touching = clear <= 1e-6;
+  if (touching && !base_touching_) {
+    ++m_.base_collisions;
+    if (debug_) {
+      std::fprintf(stderr, "base collision at t %.2f (%.2f, %.2f, %.1f deg)\n",
+                   static_cast<double>(f) / 1000.0, nb.x_m, nb.y_m, nb.yaw_rad * 180 / kPi);
+    }
+  }
+  base_touching_ = touching;
+  if (f % 10 != 0) return;
+  const app::Telemetry& t = out.telemetry;
+  const bool nav_ref = t.ref_valid && m == Mode::Nav;
+  ref_history_.emplace_back(nav_ref, t.ref);
+  if (nav_ref) m_.ref_track.push_back({f / 10, t.ref.x_m, t.ref.y_m});
+  if (m_.first_plan.empty() && ctl.planner().path().size() >= 2) {
+    for (const nav::Point2& q : ctl.planner().path()) m_.first_plan.push_back({0, q.x_m, q.y_m});
+  }
+  const bool driving = m == Mode::Nav && std::fabs(base_speed) > 0.05;
+  if (driving) m_.base_track.push_back({f / 10, nb.x_m, nb.y_m});
+  // Deviation: the base against the reference pose the cue pulled it to `lag` samples earlier.
+  const std::size_t lag =
+      static_cast<std::size_t>(ctl.params().get_int(core::ParamId::kHapticLookahead));
+  if (ref_history_.size() > lag) {
+    const auto [valid, ref] = ref_history_.front();
+    ref_history_.pop_front();
+    if (valid && driving) {
+      const double dx = nb.x_m - ref.x_m;
+      const double dy = nb.y_m - ref.y_m;
+      m_.dev_x_sum += std::fabs(std::cos(ref.yaw_rad) * dx + std::sin(ref.yaw_rad) * dy);
+      m_.dev_y_sum += std::fabs(-std::sin(ref.yaw_rad) * dx + std::cos(ref.yaw_rad) * dy);
+      ++m_.dev_n;
+    }
+  }
+}
+
+}  // namespace harmoni::hal
