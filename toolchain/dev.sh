@@ -5,6 +5,11 @@
 #   toolchain/dev.sh demo    deps + build + the main job
 #   toolchain/dev.sh test    deps + every suite: native Release, ASan+UBSan, aarch64 under qemu,
 #                            the cross-build determinism check, CAN tests in a guest kernel
+#   toolchain/dev.sh test-extended
+#                            the long runs kept out of `test`: every libFuzzer target for
+#                            FUZZ_SECONDS (default 300) each, and the paper task in all three
+#                            conditions over SEEDS (default 1..5), each must complete without a
+#                            collision
 #   toolchain/dev.sh bench   build and run every Google Benchmark suite (build/release/bin/bench_*)
 #   toolchain/dev.sh golden  regenerate the committed determinism trace and hash
 set -euo pipefail
@@ -141,6 +146,46 @@ cmd_demo() {
   build/release/bin/harmoni log info build/demo.hlog
 }
 
+cmd_test_extended() {
+  cmd_deps
+  cmd_build
+  local secs=${FUZZ_SECONDS:-300} f seed cond out fail=0
+  # The log reader's corpus starts from a real log (the committed trace replayed), cut to 16 KiB,
+  # so the fuzzer starts past the header and its CRCs.
+  mkdir -p build/fuzz-corpus/fuzz_hunter_decode build/fuzz-corpus/fuzz_log_reader
+  build/release/bin/harmoni replay tests/data/synthetic_seed1.trace --out build/fuzz-corpus/seed.hlog \
+    >/dev/null
+  head -c 16384 build/fuzz-corpus/seed.hlog >build/fuzz-corpus/fuzz_log_reader/seed.hlog
+  for f in build/release/bin/fuzz_*; do
+    [ -x "$f" ] || continue
+    log "test-extended: $f for ${secs} s"
+    "$f" -max_total_time="$secs" -seed=1 -print_final_stats=1 \
+      "build/fuzz-corpus/$(basename "$f")" 2>&1 | grep -E "^(#[0-9]+[[:space:]]+DONE|Done|stat::)|ERROR|SUMMARY"
+  done
+  log "test-extended: the paper task, conditions x seeds ${SEEDS:-1 2 3 4 5}"
+  printf '%-12s %4s  %-9s %8s %8s %10s %10s %6s %8s\n' condition seed completed nav_s manip_s \
+    dev_x_m dev_y_m coll min_m
+  for cond in haptic no-haptic distraction; do
+    for seed in ${SEEDS:-1 2 3 4 5}; do
+      out=$(build/release/bin/harmoni sim --quiet --json --condition "$cond" --seed "$seed") || true
+      python3 - "$cond" "$seed" "$out" <<'PY' || fail=1
+import json, sys
+cond, seed, text = sys.argv[1], sys.argv[2], sys.argv[3]
+try:
+    s = json.loads(text)
+except ValueError:
+    print(f"{cond:12s} {seed:>4s}  no summary: {text!r}")
+    sys.exit(1)
+print(f"{cond:12s} {seed:>4s}  {str(s['completed']):9s} {s['nav_time_s']:8.1f} {s['manip_time_s']:8.1f} "
+      f"{s['dev_mae_x_m']:10.4f} {s['dev_mae_y_m']:10.4f} {s['collisions']:6d} {s['min_obstacle_dist_m']:8.3f}")
+sys.exit(0 if s["completed"] and s["collisions"] == 0 else 1)
+PY
+    done
+  done
+  [ "$fail" -eq 0 ] || { echo "test-extended: a paper run did not complete or collided"; return 1; }
+  log "test-extended passed"
+}
+
 cmd_bench() {
   cmd_build
   local b
@@ -164,7 +209,8 @@ case "${1:-}" in
   build) cmd_build ;;
   demo) cmd_demo ;;
   test) cmd_test ;;
+  test-extended) cmd_test_extended ;;
   bench) cmd_bench ;;
   golden) cmd_golden ;;
-  *) echo "usage: toolchain/dev.sh deps|build|demo|test|bench|golden" >&2; exit 2 ;;
+  *) echo "usage: toolchain/dev.sh deps|build|demo|test|test-extended|bench|golden" >&2; exit 2 ;;
 esac

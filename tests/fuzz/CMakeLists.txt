@@ -1,7 +1,7 @@
 # libFuzzer targets (clang only: Debian packages clang and libclang-rt-14-dev). The project
 # builds with g++, so the fuzzer is compiled by clang++ directly from the pure sources it needs;
 # without clang++ (or in the cross build) it is skipped. A short smoke run is a ctest; the full
-# run is `build/<dir>/bin/fuzz_hunter_decode -runs=1000000`.
+# runs are in `toolchain/dev.sh test-extended` (FUZZ_SECONDS each).
 if(CMAKE_CROSSCOMPILING)
   return()
 endif()
@@ -22,24 +22,33 @@ if(NOT _probe_rc EQUAL 0)
 endif()
 
 set(_src ${PROJECT_SOURCE_DIR})
-set(_fuzz_sources
-  ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_hunter_decode.cpp
-  ${_src}/firmware/base/hunter_codec.cpp
-  ${_src}/firmware/base/hunter_frames.cpp
-  ${_src}/firmware/base/ackermann.cpp
-  ${_src}/firmware/base/base_supervisor.cpp
-  ${_src}/firmware/core/params.cpp
-  ${_src}/firmware/core/crc32.cpp
-  ${_src}/firmware/core/panic.cpp)
 file(GLOB _fuzz_headers ${_src}/firmware/base/*.hpp ${_src}/firmware/core/*.hpp
   ${_src}/firmware/core/param_list.inc)
-set(_fuzz_bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/fuzz_hunter_decode)
-add_custom_command(OUTPUT ${_fuzz_bin}
-  COMMAND ${HARMONI_CLANGXX} -std=c++17 -O1 -g -fno-exceptions -fno-rtti -ffp-contract=off
-          -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
-          -I${_src} ${_fuzz_sources} -o ${_fuzz_bin}
-  DEPENDS ${_fuzz_sources} ${_fuzz_headers}
-  COMMENT "Building the libFuzzer target fuzz_hunter_decode with clang++"
-  VERBATIM)
-add_custom_target(fuzz_hunter_decode ALL DEPENDS ${_fuzz_bin})
-add_test(NAME fuzz_hunter_decode_smoke COMMAND ${_fuzz_bin} -runs=100000 -seed=1 -max_len=600)
+# harmoni_fuzz_target(NAME SMOKE_ARGS SOURCES...): bin/NAME from tests/fuzz/NAME.cpp and the pure
+# firmware sources it needs, with the core's flags, and a short smoke run as a ctest. The long
+# runs are in `toolchain/dev.sh test-extended`.
+function(harmoni_fuzz_target name smoke_args)
+  set(_sources ${CMAKE_CURRENT_SOURCE_DIR}/${name}.cpp)
+  foreach(s ${ARGN})
+    list(APPEND _sources ${_src}/${s})
+  endforeach()
+  set(_bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/${name})
+  add_custom_command(OUTPUT ${_bin}
+    COMMAND ${HARMONI_CLANGXX} -std=c++17 -O1 -g -fno-exceptions -fno-rtti -ffp-contract=off
+            -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
+            -I${_src} ${_sources} -o ${_bin}
+    DEPENDS ${_sources} ${_fuzz_headers}
+    COMMENT "Building the libFuzzer target ${name} with clang++"
+    VERBATIM)
+  add_custom_target(${name} ALL DEPENDS ${_bin})
+  separate_arguments(_smoke UNIX_COMMAND "${smoke_args}")
+  add_test(NAME ${name}_smoke COMMAND ${_bin} ${_smoke})
+endfunction()
+
+harmoni_fuzz_target(fuzz_hunter_decode "-runs=100000 -seed=1 -max_len=600"
+  firmware/base/hunter_codec.cpp firmware/base/hunter_frames.cpp firmware/base/ackermann.cpp
+  firmware/base/base_supervisor.cpp firmware/core/params.cpp firmware/core/crc32.cpp
+  firmware/core/panic.cpp)
+harmoni_fuzz_target(fuzz_log_reader "-runs=20000 -seed=1 -max_len=4096"
+  firmware/core/log_reader.cpp firmware/core/log_format.cpp firmware/core/params.cpp
+  firmware/core/crc32.cpp firmware/core/panic.cpp)

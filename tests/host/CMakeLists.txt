@@ -33,21 +33,3 @@ if(HARMONI_BUILD_HOST)
   gtest_discover_tests(harmoni_host_e2e_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
     TEST_FILTER "*TwoThousandStatusRequests*" PROPERTIES TIMEOUT 60 RUN_SERIAL TRUE)
 endif()
-
-# libFuzzer build of tests/fuzz/fuzz_log_reader.cpp with clang (not part of `all`):
-#   cmake --build BUILD --target fuzz_log_reader && BUILD/bin/fuzz_log_reader -max_total_time=60
-find_program(HARMONI_CLANGXX NAMES clang++ clang++-14)
-if(HARMONI_CLANGXX AND NOT CMAKE_CROSSCOMPILING)
-  set(_fuzz_src
-    ${PROJECT_SOURCE_DIR}/tests/fuzz/fuzz_log_reader.cpp
-    ${PROJECT_SOURCE_DIR}/firmware/core/log_reader.cpp
-    ${PROJECT_SOURCE_DIR}/firmware/core/log_format.cpp
-    ${PROJECT_SOURCE_DIR}/firmware/core/params.cpp
-    ${PROJECT_SOURCE_DIR}/firmware/core/crc32.cpp)
-  add_custom_target(fuzz_log_reader
-    COMMAND ${HARMONI_CLANGXX} -std=c++17 -O1 -g -fsanitize=fuzzer,address,undefined
-            -I${PROJECT_SOURCE_DIR} ${_fuzz_src} -o ${CMAKE_BINARY_DIR}/bin/fuzz_log_reader
-    DEPENDS ${_fuzz_src}
-    COMMENT "libFuzzer target bin/fuzz_log_reader"
-    VERBATIM)
-endif()
