@@ -4,9 +4,8 @@
 #include <chrono>
 #include <memory>
 
+#include "hal/loop/trace_file.hpp"
 #include "hal/posix/log_writer.hpp"
-#include "hal/replay/replay_runner.hpp"
-#include "hal/replay/trace_file.hpp"
 
 namespace harmoni::hal {
 namespace {

@@ -11,7 +11,7 @@
 
 #include "firmware/app/controller.hpp"
 #include "firmware/app/cycle_io.hpp"
-#include "hal/replay/trace_file.hpp"
+#include "hal/loop/trace_file.hpp"
 #include "hal/socketcan/socketcan_bus.hpp"
 
 namespace harmoni::hal {

@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "hal/posix/host_link_protocol.hpp"
-#include "hal/replay/replay_runner.hpp"
+#include "hal/posix/log_writer.hpp"
 
 namespace harmoni::hal {
 

@@ -6,9 +6,17 @@
 #include <string>
 #include <vector>
 
+#include "firmware/core/crc32.hpp"
 #include "firmware/core/log_format.hpp"
+#include "firmware/core/params.hpp"
 
 namespace harmoni::hal {
+
+std::uint32_t build_id() {
+  static const char kVersion[] = "harmoni 0.1.0";
+  const std::uint32_t h = core::param_table_hash();
+  return core::crc32(&h, sizeof h, core::crc32(kVersion, std::strlen(kVersion)));
+}
 
 LogFileWriter::~LogFileWriter() { (void)close(); }
 

@@ -15,6 +15,9 @@
 
 namespace harmoni::hal {
 
+// The build id in log headers: a CRC over the version string and the parameter-table hash.
+std::uint32_t build_id();
+
 class LogFileWriter {
  public:
   struct Chunk {

@@ -5,17 +5,10 @@
 #include <memory>
 
 #include "firmware/app/controller.hpp"
-#include "firmware/core/crc32.hpp"
 #include "hal/loop/frame_loop.hpp"
 #include "hal/replay/worlds.hpp"
 
 namespace harmoni::hal {
-
-std::uint32_t build_id() {
-  static const char kVersion[] = "harmoni 0.1.0";
-  const std::uint32_t h = core::param_table_hash();
-  return core::crc32(&h, sizeof h, core::crc32(kVersion, std::strlen(kVersion)));
-}
 
 std::string hex64(std::uint64_t v) {
   char b[17];

@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <string>
 
-#include "hal/replay/trace_file.hpp"
+#include "hal/loop/trace_file.hpp"
 
 namespace harmoni::hal {
 
@@ -19,9 +19,6 @@ struct ReplayResult {
 
 // `log_path` empty: no log file.
 ReplayResult replay_trace(const Trace& trace, const std::string& log_path = {});
-
-// The build id in log headers: a CRC over the version string and the parameter-table hash.
-std::uint32_t build_id();
 
 std::string hex64(std::uint64_t v);
 

@@ -3,9 +3,9 @@
 // trace played back through the core.
 #include <cstdint>
 
+#include "hal/loop/trace_file.hpp"
 #include "hal/loop/world.hpp"
 #include "hal/replay/synthetic_input.hpp"
-#include "hal/replay/trace_file.hpp"
 
 namespace harmoni::hal {
 

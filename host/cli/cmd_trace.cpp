@@ -7,7 +7,7 @@
 #include <string>
 
 #include "hal/replay/synthetic_input.hpp"
-#include "hal/replay/trace_file.hpp"
+#include "hal/loop/trace_file.hpp"
 #include "host/cli/commands.hpp"
 
 namespace harmoni::cli {

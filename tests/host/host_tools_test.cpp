@@ -23,7 +23,7 @@
 #include "firmware/core/log_format.hpp"
 #include "firmware/nav/nav_types.hpp"
 #include "hal/posix/log_writer.hpp"
-#include "hal/replay/trace_file.hpp"
+#include "hal/loop/trace_file.hpp"
 #include "tests/host/e2e_util.hpp"
 
 namespace harmoni::e2e {

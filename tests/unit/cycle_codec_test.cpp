@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "hal/replay/synthetic_input.hpp"
-#include "hal/replay/trace_file.hpp"
+#include "hal/loop/trace_file.hpp"
 
 namespace harmoni::app {
 namespace {

@@ -9,7 +9,7 @@
 
 #include "hal/replay/replay_runner.hpp"
 #include "hal/replay/synthetic_input.hpp"
-#include "hal/replay/trace_file.hpp"
+#include "hal/loop/trace_file.hpp"
 
 namespace harmoni {
 namespace {

@@ -16,7 +16,7 @@
 #include "firmware/app/controller.hpp"
 #include "hal/replay/replay_runner.hpp"
 #include "hal/replay/synthetic_input.hpp"
-#include "hal/replay/trace_file.hpp"
+#include "hal/loop/trace_file.hpp"
 #include "hal/replay/worlds.hpp"
 
 namespace harmoni::hal {

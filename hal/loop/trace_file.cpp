@@ -1,4 +1,4 @@
-#include "hal/replay/trace_file.hpp"
+#include "hal/loop/trace_file.hpp"
 
 #include <cstring>
 #include <fstream>
