@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "generated/panda_kinematics.hpp"
+
 namespace harmoni::arm {
 namespace {
 
@@ -15,7 +17,9 @@ constexpr double kFrame_s = 0.001;
 }  // namespace
 
 JointLimits panda_limits_scaled(double fraction) {
-  const JointLimits full{{2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61},
+  // Velocity: the URDF's <limit velocity>, as generated. Acceleration and jerk are not in the
+  // URDF: the datasheet's joint limits (panda.md §2.1).
+  const JointLimits full{gen::panda::kJointVelocity_radps,
                          {15, 7.5, 10, 12.5, 15, 20, 20},
                          {7500, 3750, 5000, 6250, 7500, 10000, 10000}};
   JointLimits out = full;

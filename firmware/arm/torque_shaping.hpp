@@ -3,13 +3,16 @@
 // cycle, and a guard that holds the last safe torque when a law produced NaN or inf.
 #include <array>
 
+#include "generated/panda_kinematics.hpp"
+
 namespace harmoni::arm {
 
 inline constexpr int kDof = 7;
 using JointTorques = std::array<double, kDof>;
 
-// Panda joint torque limits (panda.md §2.1): 87 Nm on joints 1-4, 12 Nm on joints 5-7.
-inline constexpr JointTorques kPandaTauMax_Nm = {87.0, 87.0, 87.0, 87.0, 12.0, 12.0, 12.0};
+static_assert(gen::panda::kDof == kDof, "the generated Panda chain has 7 joints");
+// Panda joint torque limits: the URDF's <limit effort> (panda.md §2.1), as generated.
+inline constexpr JointTorques kPandaTauMax_Nm = gen::panda::kJointEffort_Nm;
 
 struct ShapingResult {
   bool non_finite = false;  // the request held NaN or inf: last safe torque was held instead

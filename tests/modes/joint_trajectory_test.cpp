@@ -4,6 +4,8 @@
 
 #include <cmath>
 
+#include "generated/panda_kinematics.hpp"
+
 namespace harmoni::arm {
 namespace {
 
@@ -67,6 +69,13 @@ TEST(JointTrajectory, ZeroMoveTakesTheMinimumDuration) {
   const JointVector a = {0, 0, 0, -1.5, 0, 1.5, 0.7};
   t.plan(a, a, panda_limits_scaled(0.2), 50);
   EXPECT_EQ(t.duration_frames(), 50u);
+}
+
+TEST(JointTrajectory, FullVelocityLimitsAreTheUrdfsAndScaleWithTheFraction) {
+  EXPECT_EQ(panda_limits_scaled(1.0).dq_max_radps, gen::panda::kJointVelocity_radps);
+  const JointLimits half = panda_limits_scaled(0.5);
+  for (int i = 0; i < 7; ++i)
+    EXPECT_EQ(half.dq_max_radps[i], 0.5 * gen::panda::kJointVelocity_radps[i]);
 }
 
 }  // namespace

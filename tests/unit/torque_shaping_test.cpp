@@ -4,6 +4,8 @@
 
 #include <limits>
 
+#include "generated/panda_kinematics.hpp"
+
 namespace harmoni::arm {
 namespace {
 
@@ -29,6 +31,16 @@ TEST(TorqueShaper, ClampsToPandaLimits) {
   EXPECT_EQ(out[3], 87.0);
   EXPECT_EQ(out[4], 12.0);
   EXPECT_EQ(out[6], -12.0);
+}
+
+TEST(TorqueShaper, PandaLimitsAreTheUrdfsEffortLimits) {
+  EXPECT_EQ(kPandaTauMax_Nm, gen::panda::kJointEffort_Nm);
+  TorqueShaper s;
+  JointTorques out{};
+  JointTorques req{};
+  for (std::size_t j = 0; j < req.size(); ++j) req[j] = 2.0 * gen::panda::kJointEffort_Nm[j];
+  for (int i = 0; i < 200; ++i) s.shape(req, 1.0, out);
+  EXPECT_EQ(out, gen::panda::kJointEffort_Nm);
 }
 
 TEST(TorqueShaper, NonFiniteRequestHoldsLastSafeTorque) {

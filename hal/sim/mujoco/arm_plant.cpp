@@ -9,6 +9,8 @@
 #include <cstring>
 #include <memory>
 
+#include "generated/panda_kinematics.hpp"
+
 namespace harmoni::sim {
 namespace {
 
@@ -136,8 +138,9 @@ std::string ArmPlant::bind() {
                 mjJNT_HINGE);
       if (!e.empty()) return e;
       a.joint[static_cast<std::size_t>(k)] = mj_name2id(m_, mjOBJ_JOINT, jn.c_str());
-      // MJCF joints carry no effort limit; these are the URDF's (panda.md §2.1).
-      a.effort_Nm[static_cast<std::size_t>(k)] = k < 4 ? 87.0 : 12.0;
+      // MJCF joints carry no effort limit; these are the URDF's, as generated.
+      a.effort_Nm[static_cast<std::size_t>(k)] =
+          gen::panda::kJointEffort_Nm[static_cast<std::size_t>(k)];
     }
     for (int f = 0; f < 2; ++f) {
       int dof = 0;
