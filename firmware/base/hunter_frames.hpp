@@ -7,6 +7,7 @@
 // significant. A signal is either whole bytes (bit = 0, bits = 8/16/32) or a bit field inside
 // one byte (bit = position of its least significant bit, bit + bits <= 8).
 // physical value = raw * scale (no offsets in this protocol).
+#include <array>
 #include <cstddef>
 #include <cstdint>
 
@@ -239,6 +240,28 @@ constexpr std::size_t frame_index(std::uint32_t id) {
     if (kHunterFrames[i].id == id) return i;
   return kHunterFrameCount;
 }
+
+// How many frames of the table travel in direction `d`.
+constexpr std::size_t frame_count(Direction d) {
+  std::size_t n = 0;
+  for (const FrameDef& f : kHunterFrames) n += f.dir == d ? 1 : 0;
+  return n;
+}
+
+// The ids of the frames travelling in direction D, in table order.
+template <Direction D>
+constexpr std::array<std::uint32_t, frame_count(D)> frame_ids() {
+  std::array<std::uint32_t, frame_count(D)> ids{};
+  std::size_t n = 0;
+  for (const FrameDef& f : kHunterFrames) {
+    if (f.dir == D) ids[n++] = f.id;
+  }
+  return ids;
+}
+// What the base sends: the host's CAN receive filter passes exactly these.
+inline constexpr auto kBaseToHostIds = frame_ids<Direction::kBaseToHost>();
+// What the host sends: the emulator's (the base side's) filter.
+inline constexpr auto kHostToBaseIds = frame_ids<Direction::kHostToBase>();
 
 // Checks the table's invariants (fields inside the DLC, no overlapping signals, ids unique).
 // Returns nullptr if the table is sound, or a sentence naming the offending frame.

@@ -19,13 +19,6 @@
 
 namespace harmoni::hal {
 
-// Ids the Hunter 2.0 base sends to the host (reference hunter-can.md §2): what the firmware's
-// bus filters on. The codec in firmware/base is the authority on their meaning.
-inline constexpr std::uint32_t kHunterFeedbackIds[] = {
-    0x211, 0x221, 0x251, 0x252, 0x253, 0x261, 0x262, 0x263,
-    0x311, 0x361, 0x362, 0x241, 0x41A, 0x431, 0x43A,
-};
-
 enum class CanBusState : std::uint8_t {
   kClosed,        // never opened, or open() failed
   kErrorActive,   // normal operation

@@ -2,8 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace harmoni::base {
 namespace {
@@ -34,6 +36,27 @@ TEST(HunterFrameTable, ListsEveryFrameOfTheProtocolSheetAndTheAcceptedOnes) {
         0x431u, 0x43Au, 0x441u, 0x311u, 0x361u, 0x362u, 0x241u, 0x41Au})
     EXPECT_LT(frame_index(id), kHunterFrameCount) << std::hex << id;
   EXPECT_EQ(frame_index(0x151), kHunterFrameCount);  // protocol V1 feedback is not ours
+}
+
+bool lists(const std::uint32_t* b, const std::uint32_t* e, std::uint32_t id) {
+  return std::find(b, e, id) != e;
+}
+
+TEST(HunterFrameTable, ReceiveFilterIdsAreExactlyTheBaseToHostFrames) {
+  std::vector<std::uint32_t> from_base;
+  std::vector<std::uint32_t> to_base;
+  for (const FrameDef& f : kHunterFrames)
+    (f.dir == Direction::kBaseToHost ? from_base : to_base).push_back(f.id);
+  EXPECT_EQ(std::vector<std::uint32_t>(kBaseToHostIds.begin(), kBaseToHostIds.end()), from_base);
+  EXPECT_EQ(std::vector<std::uint32_t>(kHostToBaseIds.begin(), kHostToBaseIds.end()), to_base);
+  for (const std::uint32_t id : to_base) {
+    EXPECT_FALSE(lists(kBaseToHostIds.begin(), kBaseToHostIds.end(), id))
+        << std::hex << "host-to-base id 0x" << id << " is in the host's receive filter";
+  }
+  // The hand copy this replaced listed 0x431 (steering-zero command, host to base).
+  EXPECT_FALSE(lists(kBaseToHostIds.begin(), kBaseToHostIds.end(), kIdSteerZero));
+  EXPECT_TRUE(lists(kBaseToHostIds.begin(), kBaseToHostIds.end(), kIdSteerZeroReply));
+  EXPECT_EQ(kBaseToHostIds.size() + kHostToBaseIds.size(), kHunterFrameCount);
 }
 
 TEST(HunterCodec, SpeedCommandMatchesTheDocumentedExample) {

@@ -219,7 +219,7 @@ SimSummary run_sim(const SimOptions& opt) {
   if (!opt.base_can.empty()) {
     bus = std::make_unique<SocketCanBus>(
         opt.base_can,
-        std::vector<std::uint32_t>(std::begin(kHunterFeedbackIds), std::end(kHunterFeedbackIds)));
+        std::vector<std::uint32_t>(base::kBaseToHostIds.begin(), base::kBaseToHostIds.end()));
     if (bus->open() != CanOpenError::kNone) {
       sum.error =
           std::string("cannot use CAN interface '") + opt.base_can + "': " + bus->last_error();

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "firmware/base/hunter_frames.hpp"
 #include "firmware/core/can_frame.hpp"
 #include "hal/socketcan/socketcan_bus.hpp"
 
@@ -39,8 +40,7 @@ inline int sh(const std::string& cmd) {
 }
 
 inline std::vector<std::uint32_t> hunter_ids() {
-  return std::vector<std::uint32_t>(std::begin(hal::kHunterFeedbackIds),
-                                    std::end(hal::kHunterFeedbackIds));
+  return std::vector<std::uint32_t>(base::kBaseToHostIds.begin(), base::kBaseToHostIds.end());
 }
 
 inline core::CanFrame frame(std::uint32_t id, std::vector<std::uint8_t> bytes,

@@ -27,7 +27,8 @@ using test::receive_n;
 using test::sh;
 
 // Ids the emulator side listens to (host → base), for the second bus instance.
-const std::vector<std::uint32_t> kHostToBaseIds = {0x111, 0x131, 0x421, 0x441};
+const std::vector<std::uint32_t> kHostToBaseIds(base::kHostToBaseIds.begin(),
+                                                base::kHostToBaseIds.end());
 
 hal::SocketCanOptions fast_reopen() {
   hal::SocketCanOptions o;
@@ -121,16 +122,16 @@ TEST_F(SocketCanTest, FilterPassesOnlyHunterStandardDataFrames) {
   ASSERT_TRUE(other.send(frame(0x221, {9, 9}, core::kCanExtended)));
   ASSERT_TRUE(other.send(frame(0x221, {}, core::kCanRemote)));
   // Then every Hunter feedback id once.
-  for (const std::uint32_t id : hal::kHunterFeedbackIds) {
+  const std::vector<std::uint32_t> ids = test::hunter_ids();
+  for (const std::uint32_t id : ids) {
     ASSERT_TRUE(other.send(frame(id, {static_cast<std::uint8_t>(id & 0xFF)})));
   }
-  const std::size_t n_ids = sizeof(hal::kHunterFeedbackIds) / sizeof(hal::kHunterFeedbackIds[0]);
-  const auto got = receive_n(host, n_ids + 1, 500);
-  ASSERT_EQ(got.size(), n_ids);
-  for (std::size_t i = 0; i < n_ids; ++i) {
-    EXPECT_EQ(got[i].id, hal::kHunterFeedbackIds[i]);
+  const auto got = receive_n(host, ids.size() + 1, 500);
+  ASSERT_EQ(got.size(), ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    EXPECT_EQ(got[i].id, ids[i]);
     EXPECT_EQ(got[i].flags, 0);
-    EXPECT_EQ(got[i].data[0], hal::kHunterFeedbackIds[i] & 0xFF);
+    EXPECT_EQ(got[i].data[0], ids[i] & 0xFF);
   }
 }
 
