@@ -89,8 +89,10 @@ std::string TargetLink::apply_params(
     }
   }
   char line[512];
-  std::snprintf(line, sizeof line, "parameters loaded from %s (copy %c, seq %u, %zu changed)",
-                opt_.params_path.c_str(), params_.copy, params_.seq, changes.size());
+  char dropped[64] = "";
+  if (params_.dropped > 0) std::snprintf(dropped, sizeof dropped, ", %zu dropped", params_.dropped);
+  std::snprintf(line, sizeof line, "parameters loaded from %s (copy %c, seq %u, %zu changed%s)",
+                opt_.params_path.c_str(), params_.copy, params_.seq, changes.size(), dropped);
   say("info", line);
   return {};
 }

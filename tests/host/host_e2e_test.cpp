@@ -9,6 +9,7 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <string>
@@ -19,6 +20,7 @@
 #include "firmware/core/params.hpp"
 #include "hal/posix/host_link_client.hpp"
 #include "hal/posix/host_link_key.hpp"
+#include "hal/posix/param_file.hpp"
 #include "tests/host/e2e_util.hpp"
 
 namespace harmoni::e2e {
@@ -404,6 +406,36 @@ TEST_P(HostLinkPersistence, AcceptedChangesSurviveARestart) {
   Target fw(GetParam());
   ASSERT_TRUE(fw.start(30, "--params " + params)) << fw.output();
   EXPECT_NE(fw.output().find("parameters loaded from " + params), std::string::npos) << fw.output();
+  const auto r = run_cli("ctl " + fw.link() + " --json param get " + d.name);
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find(num(v).substr(0, 4)), std::string::npos) << r.out;
+}
+
+TEST_P(HostLinkPersistence, ValuesSavedByAnotherTableLoadPerIdAndEachDropIsNamed) {
+  const std::string dir = temp_dir();
+  const std::string params = dir + "/other_" + std::string(target_name(GetParam())) + ".params";
+  const auto& d = pick(true);
+  const double v = between(d, 0.5);
+  std::vector<double> values;
+  for (const auto& p : core::kParamTable) values.push_back(p.id == d.id ? v : p.def);
+  auto entries = hal::param_file_entries(values.data());
+  std::uint16_t unknown = 0;
+  for (const auto& p : core::kParamTable) unknown = std::max(unknown, p.id);
+  ++unknown;
+  entries.push_back({unknown, "nav.foo", core::ParamType::Float, 0.5, 0.5});
+  const auto bytes = hal::encode_param_copy(1, entries);
+  write_text(params, std::string(bytes.begin(), bytes.end()));
+  Target fw(GetParam());
+  ASSERT_TRUE(fw.start(30, "--params " + params)) << fw.output();
+  EXPECT_NE(fw.output().find("warning: parameter file '" + params + "': dropped 'nav.foo' (id " +
+                             std::to_string(unknown) + "): not in this build's table"),
+            std::string::npos)
+      << fw.output();
+  EXPECT_NE(fw.output().find("parameters loaded from " + params +
+                             " (copy A, seq 1, 1 changed, 1 "
+                             "dropped)"),
+            std::string::npos)
+      << fw.output();
   const auto r = run_cli("ctl " + fw.link() + " --json param get " + d.name);
   ASSERT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find(num(v).substr(0, 4)), std::string::npos) << r.out;
