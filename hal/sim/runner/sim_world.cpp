@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <iterator>
 
+#include "firmware/base/hunter_frames.hpp"
 #include "firmware/modes/poses.hpp"
 #include "generated/panda_kinematics.hpp"
 #include "hal/sim/mujoco/arm_plant.hpp"
@@ -84,7 +84,7 @@ std::string SimWorld::setup() {
     // The base over a real CAN bus: frames go out and come in through SocketCAN.
     bus_ = std::make_unique<SocketCanBus>(
         opt_.base_can,
-        std::vector<std::uint32_t>(std::begin(kHunterFeedbackIds), std::end(kHunterFeedbackIds)));
+        std::vector<std::uint32_t>(base::kBaseToHostIds.begin(), base::kBaseToHostIds.end()));
     if (bus_->open() != CanOpenError::kNone) {
       return "cannot use CAN interface '" + opt_.base_can + "': " + bus_->last_error();
     }
