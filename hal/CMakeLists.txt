@@ -4,6 +4,7 @@
 file(GLOB HARMONI_HAL_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/common/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/replay/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/robot/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/posix/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/socketcan/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
@@ -18,6 +19,12 @@ find_library(SODIUM_LIBRARY NAMES sodium REQUIRED)
 find_path(SODIUM_INCLUDE_DIR sodium.h REQUIRED)
 target_include_directories(harmoni_hal PRIVATE ${SODIUM_INCLUDE_DIR})
 target_link_libraries(harmoni_hal PUBLIC ${SODIUM_LIBRARY})
+# toml++ (libtomlplusplus-dev; libtomlplusplus-dev:arm64 for the cross build): the robot file
+# (robot/robot_description.cpp). Debian ships it as a shared library with a CMake config in
+# /usr/lib/<arch>/cmake/tomlplusplus; the aarch64 toolchain file's CMAKE_LIBRARY_ARCHITECTURE
+# picks the arm64 one.
+find_package(tomlplusplus 3.3 REQUIRED CONFIG)
+target_link_libraries(harmoni_hal PRIVATE tomlplusplus::tomlplusplus)
 
 # The target binary: the firmware on the posix HAL.
 add_executable(harmoni-fw posix/harmoni_fw_main.cpp)
