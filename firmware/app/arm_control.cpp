@@ -119,8 +119,9 @@ void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutp
   marker_visible_ = mi.marker_fresh;
   if (mi.marker_fresh) {
     // Camera frame -> FRA flange -> FRA base (the FRA faces the base's forward direction).
-    const Eigen::Vector3d p_cam(in.marker.x_m + modes::kCameraOffsetX_m, in.marker.y_m,
-                                in.marker.z_m + modes::kCameraOffsetZ_m);
+    const Eigen::Vector3d p_cam(in.marker.x_m + params_.get(ParamId::kArmFraCameraX),
+                                in.marker.y_m + params_.get(ParamId::kArmFraCameraY),
+                                in.marker.z_m + params_.get(ParamId::kArmFraCameraZ));
     const Eigen::Vector3d p_base = fra.flange.R * p_cam + fra.flange.p_m;
     mi.marker_id = in.marker.marker_id;
     mi.object_ahead_m = p_base.x();

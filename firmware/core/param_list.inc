@@ -57,12 +57,9 @@ HARMONI_PARAM(kNavFootprintLength, 200, "nav.footprint.length", Float, 0.98, 0.3
               "Length of the Hunter's rectangular footprint (convex hull of the base, unverified)")
 HARMONI_PARAM(kNavFootprintWidth, 201, "nav.footprint.width", Float, 0.75, 0.3, 2.0, "m", false,
               "Width of the Hunter's rectangular footprint")
-HARMONI_PARAM(kNavFootprintCenterOffset, 202, "nav.footprint.center_offset", Float, 0.325, -1.0, 1.0, "m", false,
-              "Footprint centre ahead of the rear-axle midpoint (half the wheelbase)")
-HARMONI_PARAM(kNavWheelbase, 203, "nav.wheelbase", Float, 0.65, 0.3, 2.0, "m", false,
-              "Hunter 2.0 wheelbase of the bicycle model (AgileX HunterV2Params)")
-HARMONI_PARAM(kNavMinTurnRadius, 204, "nav.min_turn_radius", Float, 1.31, 1.31, 20.0, "m", false,
-              "Tightest turn any DWA sample may take, at the rear axle (L / tan 0.461 rad)")
+// Ids 202-204 are retired (never reuse them): nav.footprint.center_offset and nav.min_turn_radius
+// are derived (from nav.footprint.rear and from base.wheelbase / base.max_central_steer), and
+// nav.wheelbase was base.wheelbase stored twice.
 HARMONI_PARAM(kNavInflationRadius, 205, "nav.inflation.radius", Float, 1.0, 0.4, 3.0, "m", false,
               "Inflation reaches this far from obstacles; keep it above the circumscribed radius")
 HARMONI_PARAM(kNavInflationScaling, 206, "nav.inflation.cost_scaling", Float, 10.0, 0.1, 100.0, "1/m", false,
@@ -71,8 +68,8 @@ HARMONI_PARAM(kNavNeutralCost, 207, "nav.plan.neutral_cost", Float, 50.0, 1.0, 2
               "Cost of a free cell for the Dijkstra plan (navfn COST_NEUTRAL)")
 HARMONI_PARAM(kNavCostFactor, 208, "nav.plan.cost_factor", Float, 0.8, 0.0, 5.0, "", false,
               "Weight of the costmap value in the Dijkstra cell cost (navfn COST_FACTOR)")
-HARMONI_PARAM(kNavLidarX, 209, "nav.lidar.x", Float, 0.40, -1.0, 1.5, "m", false,
-              "Lidar position ahead of the rear axle (unverified)")
+HARMONI_PARAM(kNavLidarX, 209, "nav.lidar.x", Float, 0.25, -1.0, 1.5, "m", false,
+              "Lidar position ahead of the rear axle (the robot file's lidar.x_m)")
 HARMONI_PARAM(kNavLidarY, 210, "nav.lidar.y", Float, 0.0, -1.0, 1.0, "m", false,
               "Lidar position left of the rear axle")
 HARMONI_PARAM(kNavLidarYaw, 211, "nav.lidar.yaw", Float, 0.0, -3.1416, 3.1416, "rad", false,
@@ -198,3 +195,12 @@ HARMONI_PARAM(kHapticLookahead, 433, "haptic.lookahead_steps", Int, 40, 1, 170, 
               "Trajectory step the cue pulls towards (the paper's t+40)")
 HARMONI_PARAM(kNavDwaSpeedBias, 233, "nav.dwa.speed_bias", Float, 0.5, 0.0, 10.0, "", true,
               "Cost of standing still relative to full speed (Fox 1997 velocity term; 0 = ROS)")
+// --- geometry from the robot file (hal/robot/hunter-panda.toml; issue: one robot description) ---
+HARMONI_PARAM(kArmFraCameraX, 460, "arm.fra.camera_x", Float, 0.05, -0.3, 0.3, "m", false,
+              "Eye-in-hand camera origin along the FRA flange's x (camera axes = flange axes)")
+HARMONI_PARAM(kArmFraCameraY, 461, "arm.fra.camera_y", Float, 0.0, -0.3, 0.3, "m", false,
+              "Eye-in-hand camera origin along the FRA flange's y")
+HARMONI_PARAM(kArmFraCameraZ, 462, "arm.fra.camera_z", Float, 0.0, -0.3, 0.3, "m", false,
+              "Eye-in-hand camera origin along the FRA flange's z (out of the hand)")
+HARMONI_PARAM(kNavFootprintRear, 463, "nav.footprint.rear", Float, 0.21, 0.0, 1.0, "m", false,
+              "The footprint's rear edge behind the rear axle; its centre is length / 2 - rear ahead")

@@ -25,7 +25,7 @@ void AckermannDwa::configure(const NavConfig& cfg, const FootprintChecker* check
   cfg_ = cfg;
   checker_ = checker;
   steps_ = cfg.rollout_steps();
-  max_kappa_ = 1.0 / cfg.min_turn_radius_m;
+  max_kappa_ = 1.0 / cfg.min_turn_radius_m();
   result_ = Trajectory{};
 }
 

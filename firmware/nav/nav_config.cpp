@@ -12,16 +12,18 @@ int NavConfig::output_poses() const {
   return static_cast<int>(std::lround(sim_time_s / output_dt_s)) + 1;
 }
 
-double NavConfig::max_steer_rad() const { return std::atan(wheelbase_m / min_turn_radius_m); }
+double NavConfig::min_turn_radius_m() const {
+  return wheelbase_m / std::tan(max_central_steer_rad);
+}
 
 NavConfig nav_config_from_params(const core::ParamStore& p) {
   using core::ParamId;
   NavConfig c;
   c.footprint_length_m = p.get(ParamId::kNavFootprintLength);
   c.footprint_width_m = p.get(ParamId::kNavFootprintWidth);
-  c.footprint_center_offset_m = p.get(ParamId::kNavFootprintCenterOffset);
-  c.wheelbase_m = p.get(ParamId::kNavWheelbase);
-  c.min_turn_radius_m = p.get(ParamId::kNavMinTurnRadius);
+  c.footprint_rear_m = p.get(ParamId::kNavFootprintRear);
+  c.wheelbase_m = p.get(ParamId::kBaseWheelbase);
+  c.max_central_steer_rad = p.get(ParamId::kBaseMaxCentralSteer);
   c.inflation_radius_m = p.get(ParamId::kNavInflationRadius);
   c.inflation_cost_scaling = p.get(ParamId::kNavInflationScaling);
   c.neutral_cost = p.get(ParamId::kNavNeutralCost);
@@ -62,7 +64,8 @@ const char* check_config(const NavConfig& c) {
   if (c.speed_samples < 1 || c.speed_samples > kMaxSpeedSamples || c.steer_samples < 1 ||
       c.steer_samples > kMaxSteerSamples)
     return "nav.dwa.speed_samples and nav.dwa.steer_samples must be 1 to 32";
-  if (c.min_turn_radius_m < 1.31) return "nav.min_turn_radius is below the Hunter's 1.31 m";
+  if (c.footprint_rear_m >= c.footprint_length_m)
+    return "nav.footprint.rear puts the whole footprint behind the rear axle";
   if (c.min_speed_mps > c.max_speed_mps) return "nav.dwa.min_speed is above nav.dwa.max_speed";
   if (c.slice_units < 1) return "nav.slice_units must be positive";
   return nullptr;

@@ -13,12 +13,14 @@ inline constexpr int kMaxRolloutSteps = 400;     // sim_time / sim_dt
 inline constexpr int kMaxTrajectoryPoses = 801;  // sim_time / output_dt + 1
 
 struct NavConfig {
-  // Footprint (rectangle in the base frame, origin at the rear-axle midpoint, x forward).
+  // Footprint (rectangle in the base frame, origin at the rear-axle midpoint, x forward) and the
+  // bicycle model. Each fact once: the wheelbase and the steering limit are the base's
+  // (base.wheelbase, base.max_central_steer); the turn radius and the footprint centre derive.
   double footprint_length_m = 0.98;
   double footprint_width_m = 0.75;
-  double footprint_center_offset_m = 0.325;
+  double footprint_rear_m = 0.21;  // the rear edge behind the rear axle
   double wheelbase_m = 0.65;
-  double min_turn_radius_m = 1.31;
+  double max_central_steer_rad = 0.461;
   // Costmap and plan.
   double inflation_radius_m = 1.0;
   double inflation_cost_scaling = 10.0;
@@ -54,8 +56,12 @@ struct NavConfig {
 
   int rollout_steps() const;
   int output_poses() const;
-  // Largest central steering angle that keeps the turn at or above min_turn_radius.
-  double max_steer_rad() const;
+  // Largest central steering angle: the base's limit.
+  double max_steer_rad() const { return max_central_steer_rad; }
+  // Tightest turn at the rear axle, L / tan(max central steer) (1.309 m for the Hunter 2.0).
+  double min_turn_radius_m() const;
+  // Footprint centre ahead of the rear axle: length / 2 - rear.
+  double footprint_center_offset_m() const { return footprint_length_m / 2 - footprint_rear_m; }
 };
 
 NavConfig nav_config_from_params(const core::ParamStore& p);

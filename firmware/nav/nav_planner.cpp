@@ -30,7 +30,7 @@ const char* NavPlanner::configure(const NavConfig& cfg) {
   if (const char* e = check_config(cfg)) return e;
   cfg_ = cfg;
   const Footprint fp = Footprint::rectangle(cfg.footprint_length_m, cfg.footprint_width_m,
-                                            cfg.footprint_center_offset_m);
+                                            cfg.footprint_center_offset_m());
   checker_.configure(fp, costmap_.geometry().resolution_m);
   costmap_.configure(cfg, fp.inscribed_m);
   dijkstra_.configure(cfg.neutral_cost, cfg.cost_factor);

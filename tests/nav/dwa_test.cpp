@@ -49,17 +49,19 @@ TEST(AckermannDwa, NoSampleTurnsTighterThanTheMinimumRadius) {
   f.build(180, 60);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> steer(-0.6, 0.6), v(-0.2, 0.7);
-  const double kappa_max = 1.0 / 1.31;
+  // The Hunter's tightest turn, derived from its wheelbase and steering limit (1.309 m).
+  const double r_min = 0.65 / std::tan(0.461);
+  const double kappa_max = 1.0 / r_min;
   for (int trial = 0; trial < 40; ++trial) {
     const DwaState s{{3.0, 3.0, 0.3 * trial}, v(rng), steer(rng)};
     const Trajectory& t = f.run(s);
     for (int k = 0; k < f.dwa.sample_count(); ++k) {
       const DwaSample smp = f.dwa.sample(k);
       ASSERT_LE(std::fabs(smp.curvature_1pm), kappa_max + 1e-12);
-      ASSERT_LE(std::fabs(smp.steer_rad), std::atan(0.65 / 1.31) + 1e-12);
+      ASSERT_LE(std::fabs(smp.steer_rad), 0.461 + 1e-12);
     }
     if (!t.valid) continue;
-    // The output poses themselves: heading change over distance never exceeds 1 / 1.31 m.
+    // The output poses themselves: heading change over distance never exceeds 1 / r_min.
     for (int i = 1; i < t.count; ++i) {
       const double ds =
           std::hypot(t.poses[i].x_m - t.poses[i - 1].x_m, t.poses[i].y_m - t.poses[i - 1].y_m);

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <memory>
 
@@ -20,21 +21,33 @@ std::unique_ptr<NavPlanner> make_planner(const OccupancyGrid& map, NavConfig cfg
   return nav;
 }
 
+// The Hunter's tightest turn at the rear axle: L / tan(max central steer) = 0.65 / tan(0.461).
+const double kMinRadius_m = 0.65 / std::tan(0.461);
+
 TEST(NavParams, TableDefaultsAreTheConfigDefaults) {
   core::ParamStore p;
   const NavConfig a = nav_config_from_params(p);
   const NavConfig b;
   EXPECT_EQ(a.sim_time_s, b.sim_time_s);
-  EXPECT_EQ(a.min_turn_radius_m, 1.31);
+  // The turn radius is derived from the base's wheelbase and steering limit, not stored.
+  EXPECT_EQ(a.wheelbase_m, p.get(core::ParamId::kBaseWheelbase));
+  EXPECT_EQ(a.max_steer_rad(), p.get(core::ParamId::kBaseMaxCentralSteer));
+  EXPECT_NEAR(a.min_turn_radius_m(), 1.309, 0.001);  // 0.65 / tan(0.461)
+  EXPECT_EQ(a.min_turn_radius_m(), b.min_turn_radius_m());
+  EXPECT_EQ(a.footprint_center_offset_m(), b.footprint_center_offset_m());
   EXPECT_EQ(a.speed_samples, 20);
   EXPECT_EQ(a.steer_samples, 20);
   EXPECT_EQ(a.slice_units, b.slice_units);
   EXPECT_EQ(a.near_obstacle_m, b.near_obstacle_m);
   EXPECT_EQ(check_config(a), nullptr);
-  const core::ParamDef* r = core::find_param("nav.min_turn_radius");
+  // No setting can make the DWA steer harder than the base may (the table caps the limit).
+  const core::ParamDef* r = core::find_param("base.max_central_steer");
   ASSERT_NE(r, nullptr);
-  EXPECT_EQ(r->min, 1.31);  // no setting can make the DWA turn tighter
-  EXPECT_GE(r->id, 200);
+  EXPECT_EQ(r->max, 0.461);
+  // Each fact once: the retired duplicates and derived values are not in the table.
+  EXPECT_EQ(core::find_param("nav.min_turn_radius"), nullptr);
+  EXPECT_EQ(core::find_param("nav.wheelbase"), nullptr);
+  EXPECT_EQ(core::find_param("nav.footprint.center_offset"), nullptr);
 }
 
 TEST(NavPlanner, ReachesThePreGraspGoalInThePaperRoom) {
@@ -52,7 +65,7 @@ TEST(NavPlanner, ReachesThePreGraspGoalInThePaperRoom) {
   EXPECT_TRUE(r.reached) << nav_status_name(nav->status()) << " at " << drive.pose().x_m << ", "
                          << drive.pose().y_m;
   EXPECT_FALSE(r.collided);
-  EXPECT_GE(r.min_radius_m, 1.31 - 1e-9);
+  EXPECT_GE(r.min_radius_m, kMinRadius_m - 1e-9);
   // The lidar saw the unmapped box.
   EXPECT_GE(nav->costmap().cost_at(4.8, 3.7), kCostInscribed);
 }
@@ -67,7 +80,7 @@ TEST(NavPlanner, DrivesThroughANarrowPassage) {
   EXPECT_TRUE(r.reached) << nav_status_name(nav->status()) << " at " << drive.pose().x_m << ", "
                          << drive.pose().y_m;
   EXPECT_FALSE(r.collided);
-  EXPECT_GE(r.min_radius_m, 1.31 - 1e-9);
+  EXPECT_GE(r.min_radius_m, kMinRadius_m - 1e-9);
 }
 
 TEST(NavPlanner, ReplansAroundAnObstacleThatAppearsOnThePath) {
@@ -90,7 +103,7 @@ TEST(NavPlanner, ReplansAroundAnObstacleThatAppearsOnThePath) {
   EXPECT_GT(nav->plans_completed(), plans_before);
   EXPECT_TRUE(r.reached) << nav_status_name(nav->status());
   EXPECT_FALSE(r.collided);
-  EXPECT_GE(r.min_radius_m, 1.31 - 1e-9);
+  EXPECT_GE(r.min_radius_m, kMinRadius_m - 1e-9);
 }
 
 TEST(NavPlanner, UnreachableGoalGivesAClearStatusAndNoTrajectory) {

@@ -58,8 +58,8 @@ inline LidarRanges raycast(const OccupancyGrid& world, const NavConfig& cfg, con
 // Does the footprint at pose cover an occupied cell centre of the world?
 inline bool footprint_hits(const OccupancyGrid& world, const NavConfig& cfg, const Pose2& p) {
   const double c = std::cos(p.yaw_rad), s = std::sin(p.yaw_rad);
-  const double x0 = cfg.footprint_center_offset_m - cfg.footprint_length_m / 2;
-  const double x1 = cfg.footprint_center_offset_m + cfg.footprint_length_m / 2;
+  const double x0 = cfg.footprint_center_offset_m() - cfg.footprint_length_m / 2;
+  const double x1 = cfg.footprint_center_offset_m() + cfg.footprint_length_m / 2;
   const double hw = cfg.footprint_width_m / 2;
   for (int y = 0; y < world.geometry.height; ++y)
     for (int x = 0; x < world.geometry.width; ++x) {

@@ -42,7 +42,9 @@ struct Rig {
     gen::panda::pose_jacobian_flange(arm::to_vec7(in.fra.q_rad), fl, J);
     const Eigen::Vector3d target(ahead_m, 0.0, 0.1);
     Eigen::Vector3d p_cam = fl.R.transpose() * (target - fl.p);
-    p_cam.x() -= modes::kCameraOffsetX_m;
+    p_cam -= Eigen::Vector3d(ctl->params().get(core::ParamId::kArmFraCameraX),
+                             ctl->params().get(core::ParamId::kArmFraCameraY),
+                             ctl->params().get(core::ParamId::kArmFraCameraZ));
     in.has_marker = true;
     in.marker.marker_id = id;
     in.marker.x_m = p_cam.x();
