@@ -25,6 +25,7 @@ add_executable(harmoni_unit_tests
   unit/cycle_codec_test.cpp
   unit/determinism_test.cpp
   unit/hal_posix_test.cpp
+  unit/robot_description_test.cpp
 )
 target_link_libraries(harmoni_unit_tests PRIVATE harmoni_test_support)
 gtest_discover_tests(harmoni_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,44 @@
+#pragma once
+// The robot file's schema: one row per field (section, key, kind, range, unit, where it lives in
+// RobotDescription). The loader, the differences and the tests walk this one table, so a field
+// added to the struct and the table is checked, compared and required everywhere at once.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "hal/robot/robot_description.hpp"
+
+namespace harmoni::hal {
+
+enum class RobotFieldKind : std::uint8_t {
+  kNumber,      // a TOML float or integer, finite, in [min, max]
+  kInteger,     // a TOML integer in [min, max]
+  kIpv4,        // a string holding a dotted IPv4 address
+  kInterface,   // a string holding a network interface name
+  kDevicePath,  // a string holding a path under /dev/
+  kDeviceList,  // an array of 1 to 4 such paths
+};
+
+struct RobotField {
+  const char* section;
+  const char* key;
+  RobotFieldKind kind;
+  // Range of a number or integer. When param_id is not 0 the range is that firmware parameter's
+  // (the value is handed to it), so the file can never hold a value the firmware refuses.
+  std::uint16_t param_id;
+  double min, max;
+  const char* unit;
+  double* (*number)(RobotDescription&);                  // kNumber
+  int* (*integer)(RobotDescription&);                    // kInteger
+  std::string* (*text)(RobotDescription&);               // kIpv4, kInterface, kDevicePath
+  std::vector<std::string>* (*list)(RobotDescription&);  // kDeviceList
+};
+
+const RobotField* robot_fields(std::size_t& count);
+// The field's range (the parameter's when it has one).
+void robot_field_range(const RobotField& f, double& min, double& max);
+// "expected a number in [-1.0, 1.5] m" and the like.
+std::string robot_field_expectation(const RobotField& f);
+
+}  // namespace harmoni::hal
