@@ -115,7 +115,6 @@ std::string parse_scenario(const std::string& text, const std::string& base_dir,
   r.number("object.z", s.object_z_m, 0.0, 1.0);
   r.number("object.marker_id", marker, 0.0, 1023.0);
   s.marker_id = static_cast<unsigned>(marker);
-  r.number("lidar.height", s.lidar_height_m, 0.05, 2.0);
   for (const std::string& name : doc.subtables("obstacles")) {
     const std::string p = "obstacles." + name + ".";
     Obstacle o;

@@ -36,7 +36,6 @@ struct Scenario {
   double start_x_m = 1.0, start_y_m = 2.5, start_yaw_rad = 0.0;
   double object_x_m = 7.0, object_y_m = 2.5, object_z_m = 0.4;  // top of its stand
   unsigned marker_id = 7;
-  double lidar_height_m = 0.3;
   std::vector<Obstacle> obstacles;
   std::vector<Waypoint> operator_path;  // the operator's own preferred route to the object
   double operator_delay_s = 0.3;

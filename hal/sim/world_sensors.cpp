@@ -43,7 +43,8 @@ double point_box(double px, double py, double x0, double y0, double x1, double y
 
 }  // namespace
 
-double cast_ray(const Scenario& sc, double x, double y, double a, double max_range) {
+double cast_ray(const Scenario& sc, double x, double y, double a, double max_range,
+                double plane_height_m) {
   const double dx = std::cos(a);
   const double dy = std::sin(a);
   double best = kInf;
@@ -53,7 +54,7 @@ double cast_ray(const Scenario& sc, double x, double y, double a, double max_ran
   if (dy > 1e-12) best = std::min(best, (sc.room_y_m - y) / dy);
   if (dy < -1e-12) best = std::min(best, (0.0 - y) / dy);
   for (const Obstacle& o : sc.obstacles) {
-    if (o.height_m < sc.lidar_height_m) continue;  // under the scan plane
+    if (o.height_m < plane_height_m) continue;  // under the scan plane
     const double t = ray_box(x, y, dx, dy, o.x_m - o.size_x_m / 2, o.y_m - o.size_y_m / 2,
                              o.x_m + o.size_x_m / 2, o.y_m + o.size_y_m / 2);
     best = std::min(best, t);
@@ -64,11 +65,13 @@ double cast_ray(const Scenario& sc, double x, double y, double a, double max_ran
 void simulate_scan(const Scenario& sc, const LidarModel& m, double base_x, double base_y,
                    double base_yaw, std::mt19937_64& rng, app::LidarScan& out) {
   std::normal_distribution<double> noise(0.0, m.noise_m);
-  const double sx = base_x + m.mount_x_m * std::cos(base_yaw);
-  const double sy = base_y + m.mount_x_m * std::sin(base_yaw);
+  const double c = std::cos(base_yaw);
+  const double s = std::sin(base_yaw);
+  const double sx = base_x + c * m.mount_x_m - s * m.mount_y_m;
+  const double sy = base_y + s * m.mount_x_m + c * m.mount_y_m;
   for (std::size_t i = 0; i < app::kLidarBeams; ++i) {
-    const double a = base_yaw + static_cast<double>(i) * kPi / 180.0;
-    const double r = cast_ray(sc, sx, sy, a, m.range_max_m);
+    const double a = base_yaw + m.mount_yaw_rad + static_cast<double>(i) * kPi / 180.0;
+    const double r = cast_ray(sc, sx, sy, a, m.range_max_m, m.height_m);
     const double n = noise(rng);
     out.range_m[i] = (std::isfinite(r) && r >= m.range_min_m) ? static_cast<float>(r + n) : 0.0f;
   }
@@ -106,12 +109,13 @@ bool simulate_marker(const Scenario& sc, const CameraModel& m, const double cam_
   return true;
 }
 
-double footprint_clearance(const Scenario& sc, double x, double y, double yaw) {
+double footprint_clearance(const Scenario& sc, const BaseFootprint& fp, double x, double y,
+                           double yaw) {
   // Sample the footprint outline and take the smallest distance to any box or wall.
   const double c = std::cos(yaw);
   const double s = std::sin(yaw);
-  const double front = kFootprintLength_m - kFootprintRear_m;
-  const double half_w = kFootprintWidth_m / 2;
+  const double front = fp.length_m - fp.rear_m;
+  const double half_w = fp.width_m / 2;
   double best = kInf;
   constexpr int kSteps = 12;
   for (int side = 0; side < 4; ++side) {
@@ -121,20 +125,20 @@ double footprint_clearance(const Scenario& sc, double x, double y, double yaw) {
       double ly = 0.0;
       switch (side) {
         case 0:
-          lx = -kFootprintRear_m + u * kFootprintLength_m;
+          lx = -fp.rear_m + u * fp.length_m;
           ly = half_w;
           break;
         case 1:
-          lx = -kFootprintRear_m + u * kFootprintLength_m;
+          lx = -fp.rear_m + u * fp.length_m;
           ly = -half_w;
           break;
         case 2:
           lx = front;
-          ly = -half_w + u * kFootprintWidth_m;
+          ly = -half_w + u * fp.width_m;
           break;
         default:
-          lx = -kFootprintRear_m;
-          ly = -half_w + u * kFootprintWidth_m;
+          lx = -fp.rear_m;
+          ly = -half_w + u * fp.width_m;
           break;
       }
       const double px = x + c * lx - s * ly;
@@ -150,13 +154,14 @@ double footprint_clearance(const Scenario& sc, double x, double y, double yaw) {
   for (const Obstacle& o : sc.obstacles) {
     const double rx = c * (o.x_m - x) + s * (o.y_m - y);
     const double ry = -s * (o.x_m - x) + c * (o.y_m - y);
-    if (rx >= -kFootprintRear_m && rx <= front && std::fabs(ry) <= half_w) return 0.0;
+    if (rx >= -fp.rear_m && rx <= front && std::fabs(ry) <= half_w) return 0.0;
   }
   return std::max(best, 0.0);
 }
 
-bool footprint_collides(const Scenario& sc, double x, double y, double yaw) {
-  return footprint_clearance(sc, x, y, yaw) <= 1e-6;
+bool footprint_collides(const Scenario& sc, const BaseFootprint& fp, double x, double y,
+                        double yaw) {
+  return footprint_clearance(sc, fp, x, y, yaw) <= 1e-6;
 }
 
 }  // namespace harmoni::hal

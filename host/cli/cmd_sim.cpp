@@ -20,7 +20,7 @@ constexpr const char* kUsage =
     "usage: harmoni sim [--scenario NAME|FILE] [--condition haptic|no-haptic|distraction]\n"
     "                   [--seed N] [--log FILE] [--trace FILE] [--base-can IFACE] [--json]\n"
     "                   [--quiet] [--realtime] [--link ADDR:PORT [--key FILE]] [--params FILE]\n"
-    "                   [--linger SECONDS] [--fast] [--max-time SECONDS]\n"
+    "                   [--linger SECONDS] [--fast] [--max-time SECONDS] [--robot FILE]\n"
     "  --base-can IFACE drives the Hunter (or harmoni hunter-emu --can IFACE) over SocketCAN,\n"
     "  paced at real time\n"
     "  --trace FILE records every cycle input, for harmoni replay TRACE --compare LOG\n"
@@ -34,7 +34,10 @@ constexpr const char* kUsage =
     "  --linger S after the run, keep answering the link for S seconds (SIGINT/SIGTERM end it)\n"
     "  harmoni sim [--scenario NAME|FILE] --write-map FILE.yaml: the scenario's map as a ROS\n"
     "  map_server map (YAML + PGM), then exit\n"
-    "  NAME: paper (built in, the default); FILE: a scenario TOML file\n";
+    "  NAME: paper (built in, the default); FILE: a scenario TOML file\n"
+    "  --robot FILE a robot description (TOML; default: the built-in one, written out in\n"
+    "  hal/robot/hunter-panda.toml): mounts, sensors, footprint, steering, for the simulated\n"
+    "  world and the firmware's geometry parameters alike\n";
 
 void print_summary(const hal::SimSummary& s, const hal::SimOptions& o, bool json) {
   if (json) {
@@ -107,6 +110,14 @@ int cmd_sim(int argc, char** argv) {
           return 2;
         }
       }
+    } else if (a == "--robot" && v) {
+      ++i;
+      hal::RobotLoad r = hal::load_robot_file(v);
+      if (!r.ok) {
+        std::fprintf(stderr, "harmoni sim: %s\n", r.error.c_str());
+        return 2;
+      }
+      opt.robot = std::move(r.robot);
     } else if (a == "--condition" && v) {
       ++i;
       const std::string c = v;

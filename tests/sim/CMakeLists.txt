@@ -13,6 +13,14 @@ add_executable(harmoni_sim_job_tests sim_main_job_test.cpp)
 target_link_libraries(harmoni_sim_job_tests PRIVATE harmoni_test_support harmoni_sim_runner)
 gtest_discover_tests(harmoni_sim_job_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600)
+# One robot description: the firmware's geometry parameters and the simulator's world agree.
+add_executable(harmoni_robot_agreement_tests robot_agreement_test.cpp)
+target_link_libraries(harmoni_robot_agreement_tests PRIVATE harmoni_test_support harmoni_sim_runner)
+gtest_discover_tests(harmoni_robot_agreement_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+add_test(NAME sim_cli_rejects_bad_robot_file
+         COMMAND harmoni sim --robot ${CMAKE_CURRENT_SOURCE_DIR}/data/robot_bad_lidar.toml)
+set_tests_properties(sim_cli_rejects_bad_robot_file PROPERTIES PASS_REGULAR_EXPRESSION
+  "robot_bad_lidar.toml:[0-9]+: lidar.x_m: expected a number in \\[-1.0, 1.5\\] m, got 'abc'")
 add_test(NAME sim_cli_paper_completes COMMAND harmoni sim --quiet --json)
 set_tests_properties(sim_cli_paper_completes PROPERTIES
   PASS_REGULAR_EXPRESSION "\"completed\": true.*\"worst_frame_us\"" TIMEOUT 600)

@@ -157,8 +157,8 @@ struct Writer {
 };
 
 // One Panda with the hand; link0 is a child of whatever body is open.
-void write_arm(Writer& w, const std::string& p, int bit, const std::string& link0_pos,
-               const std::string& link0_quat) {
+void write_arm(Writer& w, const SceneConfig& cfg, const std::string& p, int bit,
+               const std::string& link0_pos, const std::string& link0_quat) {
   const std::string geom_attrs = contact_attrs(bit) + " rgba=\"0.9 0.9 0.9 1\"";
   auto link_geoms = [&](int link) {
     const LinkShape& s = kShapes[static_cast<std::size_t>(link)];
@@ -185,13 +185,16 @@ void write_arm(Writer& w, const std::string& p, int bit, const std::string& link
            num(jt.frictionloss_Nm) + "\" armature=\"" + num(kArmature_kgm2) + "\"/>");
     link_geoms(j + 1);
   }
-  // Flange (panda_link8), massless; the eye-in-hand camera as firmware/modes/poses.hpp has it:
-  // 5 cm along flange x, optical z along flange z (OpenCV-style; the <camera> looks along -z,
-  // hence its half turn about x).
+  // Flange (panda_link8), massless; the eye-in-hand camera where the robot description puts it
+  // (SceneConfig camera_*), axes the flange's, optical z along flange z (OpenCV-style; the
+  // <camera> looks along -z, hence its half turn about x).
+  const std::string cam_pos =
+      num(cfg.camera_x_m) + " " + num(cfg.camera_y_m) + " " + num(cfg.camera_z_m);
   w.open("<body name=\"" + p + "panda_link8\" pos=\"0 0 0.107\">");
   w.line("<site name=\"" + p + "flange\" size=\"0.005\"/>");
-  w.line("<site name=\"" + p + "camera\" pos=\"0.05 0 0\" size=\"0.005\"/>");
-  w.line("<camera name=\"" + p + "eye\" pos=\"0.05 0 0\" quat=\"0 1 0 0\" fovy=\"58\"/>");
+  w.line("<site name=\"" + p + "camera\" pos=\"" + cam_pos + "\" size=\"0.005\"/>");
+  w.line("<camera name=\"" + p + "eye\" pos=\"" + cam_pos + "\" quat=\"0 1 0 0\" fovy=\"" +
+         num(cfg.camera_fovy_deg) + "\"/>");
   w.open("<body name=\"" + p + "panda_hand\" quat=\"" + vec(rpy_quat({0, 0, -kQuarterPi})) + "\">");
   w.line(inertial(kHand));
   w.line("<geom name=\"" + p + "hand_c0\" type=\"capsule\" fromto=\"0 -0.075 0.03 0 0.075 0.03\"" +
@@ -248,7 +251,7 @@ std::string scene_mjcf(const SceneConfig& c) {
          "\" size=\"" + num(bench_half) + " " + num(bench_half) + " " +
          num(c.lra_bench_height_m / 2) + "\" " + contact_attrs(kEnvBit) +
          " rgba=\"0.6 0.45 0.3 1\"/>");
-  write_arm(w, "lra_", kLraBit, "0 0 " + num(c.lra_bench_height_m), "1 0 0 0");
+  write_arm(w, c, "lra_", kLraBit, "0 0 " + num(c.lra_bench_height_m), "1 0 0 0");
   w.close("body");
 
   // The Hunter, moved kinematically: mocap_pos/mocap_quat every step.
@@ -277,7 +280,7 @@ std::string scene_mjcf(const SceneConfig& c) {
   w.line("<site name=\"bin_volume\" type=\"box\" pos=\"" + num(c.bin_x_m) + " " + num(c.bin_y_m) +
          " " + num(z0 + t + (c.bin_wall_height_m - t) / 2) + "\" size=\"" + num(hi) + " " +
          num(hi) + " " + num((c.bin_wall_height_m - t) / 2) + "\" rgba=\"0 0 1 0.1\"/>");
-  write_arm(w, "fra_", kFraBit,
+  write_arm(w, c, "fra_", kFraBit,
             num(c.fra_mount_x_m) + " " + num(c.fra_mount_y_m) + " " + num(c.base_deck_height_m),
             "1 0 0 0");
   w.close("body");

@@ -33,6 +33,12 @@ struct SceneConfig {
   double bin_x_m = 0.10;
   double bin_y_m = 0.33;
   double bin_inner_m = 0.20;
+  // The eye-in-hand camera on the flange (panda_link8) of both arms, axes the flange's, and its
+  // vertical field of view (for rendering only: the camera model yields the detections).
+  double camera_x_m = 0.05;
+  double camera_y_m = 0.0;
+  double camera_z_m = 0.0;
+  double camera_fovy_deg = 58.0;
   double bin_wall_height_m = 0.12;
   // The stand (a mocap body, 0.4 m tall) and the object on it (DESIGN §6 layout).
   double stand_x_m = 7.0;

@@ -22,6 +22,8 @@
 #include "hal/posix/rt_runner.hpp"
 #include "hal/replay/replay_runner.hpp"
 #include "hal/replay/trace_file.hpp"
+#include "hal/robot/robot_params.hpp"
+#include "hal/robot/robot_world.hpp"
 #include "hal/sim/hunter_emulator.hpp"
 #include "hal/sim/map_loader.hpp"
 #include "hal/sim/mujoco/arm_plant.hpp"
@@ -35,19 +37,27 @@ namespace {
 using modes::Mode;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kFraMountX_m = 0.62;  // FRA link0 on the Hunter's deck, ahead of the rear axle
-constexpr double kFraMountY_m = -0.25;
 constexpr double kPregraspAhead_m = 0.32;
 constexpr std::uint32_t kScanEveryFrames = 143;   // ~7 Hz
 constexpr std::uint32_t kMarkerEveryFrames = 33;  // ~30 Hz
 constexpr std::uint32_t kPoseEveryFrames = 100;   // localisation at 10 Hz
 
-sim::SceneConfig scene_for(const Scenario& sc) {
+}  // namespace
+
+sim::SceneConfig scene_for(const Scenario& sc, const RobotDescription& robot) {
   sim::SceneConfig c;
-  c.fra_mount_x_m = kFraMountX_m;
-  c.fra_mount_y_m = kFraMountY_m;
-  c.bin_x_m = kFraMountX_m - 0.198;  // under the TCP at the bin pose (scene_mjcf.hpp)
-  c.bin_y_m = kFraMountY_m + 0.580;
+  c.base_length_m = robot.base.footprint_length_m;
+  c.base_width_m = robot.base.footprint_width_m;
+  c.base_center_offset_m = robot.footprint_center_offset_m();
+  c.base_deck_height_m = robot.fra.z_m;  // link0 sits on the deck
+  c.fra_mount_x_m = robot.fra.x_m;
+  c.fra_mount_y_m = robot.fra.y_m;
+  c.bin_x_m = robot.bin.x_m;
+  c.bin_y_m = robot.bin.y_m;
+  c.camera_x_m = robot.camera.x_m;
+  c.camera_y_m = robot.camera.y_m;
+  c.camera_z_m = robot.camera.z_m;
+  c.camera_fovy_deg = robot.camera_vfov_rad() * 180.0 / kPi;
   c.stand_x_m = sc.object_x_m;
   c.stand_y_m = sc.object_y_m;
   c.stand_height_m = sc.object_z_m;
@@ -56,8 +66,6 @@ sim::SceneConfig scene_for(const Scenario& sc) {
   c.base_yaw_rad = sc.start_yaw_rad;
   return c;
 }
-
-}  // namespace
 
 std::string scenario_map(const Scenario& sc, nav::OccupancyGrid& grid) {
   if (!sc.map_yaml.empty()) {
@@ -177,18 +185,19 @@ const char* condition_name(SimCondition c) {
   return "?";
 }
 
-void pregrasp_pose(const Scenario& sc, double& x_m, double& y_m, double& yaw_rad) {
+void pregrasp_pose(const Scenario& sc, double& x_m, double& y_m, double& yaw_rad,
+                   const RobotDescription& robot) {
   // Facing +x at the object (the paper's room: the object faces the start).
   yaw_rad = 0.0;
-  x_m = sc.object_x_m - kPregraspAhead_m - kFraMountX_m;
-  y_m = sc.object_y_m - kFraMountY_m;
+  x_m = sc.object_x_m - kPregraspAhead_m - robot.fra.x_m;
+  y_m = sc.object_y_m - robot.fra.y_m;
 }
 
 SimSummary run_sim(const SimOptions& opt) {
   SimSummary sum;
   const Scenario& sc = opt.scenario;
   auto plant = std::make_unique<sim::ArmPlant>();
-  sum.error = plant->load("", scene_for(sc));
+  sum.error = plant->load("", scene_for(sc, opt.robot));
   if (!sum.error.empty()) return sum;
   auto grid = std::make_shared<nav::OccupancyGrid>();
   sum.error = scenario_map(sc, *grid);
@@ -200,7 +209,7 @@ SimSummary run_sim(const SimOptions& opt) {
     return sum;
   }
   double gx = 0, gy = 0, gyaw = 0;
-  pregrasp_pose(sc, gx, gy, gyaw);
+  pregrasp_pose(sc, gx, gy, gyaw, opt.robot);
   ctl->set_goal(nav::Pose2{gx, gy, gyaw});
   std::unique_ptr<TraceWriter> trace;
   if (!opt.trace_path.empty()) {
@@ -208,14 +217,15 @@ SimSummary run_sim(const SimOptions& opt) {
     trace->set_init(TraceInit{grid, true, nav::Pose2{gx, gy, gyaw}});
   }
 
-  sim::HunterEmulator emu;
+  sim::HunterEmulatorConfig emu_cfg;
+  emu_cfg.geometry = hunter_geometry(opt.robot);
+  sim::HunterEmulator emu(emu_cfg);
   emu.set_pose(sim::Pose2D{sc.start_x_m, sc.start_y_m, sc.start_yaw_rad});
   // The base over a real CAN bus: frames go out and come in through SocketCAN, the pose is
   // integrated from the base's own motion feedback (0x221), and time is paced to the wall clock.
   std::unique_ptr<SocketCanBus> bus;
   sim::Pose2D bus_pose{sc.start_x_m, sc.start_y_m, sc.start_yaw_rad};
   base::MotionState bus_motion;
-  const base::AckermannLimits kin = base::base_config_from_params(ctl->params()).kin;
   if (!opt.base_can.empty()) {
     bus = std::make_unique<SocketCanBus>(
         opt.base_can,
@@ -234,8 +244,9 @@ SimSummary run_sim(const SimOptions& opt) {
   ocfg.distraction = opt.condition == SimCondition::kDistraction;
   OperatorModel op(sc, ocfg, opt.seed);
   std::mt19937_64 rng(opt.seed * 7919u + 17u);
-  const LidarModel lidar;
-  const CameraModel camera;
+  const LidarModel lidar = lidar_model(opt.robot);
+  const CameraModel camera = camera_model(opt.robot);
+  const BaseFootprint footprint = base_footprint(opt.robot);
 
   TargetLink link;
   LinkOptions lopt = opt.link;
@@ -253,21 +264,23 @@ SimSummary run_sim(const SimOptions& opt) {
 
   auto in = std::make_unique<app::CycleInput>();
   auto out = std::make_unique<app::CycleOutput>();
-  // Persisted parameters go in as init frames, recorded and logged like every other frame.
-  sum.error = link.apply_params(
-      *ctl, *in, *out,
-      [&](const app::CycleInput& ci, const app::CycleOutput& co) {
-        if (trace) trace->append(ci);
-        if (log) {
-          log->push(co);
-          log->drain();
-        }
-      },
-      say);
+  // The robot's geometry and then the persisted parameters go in as init frames, recorded and
+  // logged like every other frame.
+  const auto init_frame = [&](const app::CycleInput& ci, const app::CycleOutput& co) {
+    if (trace) trace->append(ci);
+    if (log) {
+      log->push(co);
+      log->drain();
+    }
+  };
+  sum.error = apply_robot_params(opt.robot, *ctl, *in, *out, init_frame);
+  if (!sum.error.empty()) return sum;
+  sum.error = link.apply_params(*ctl, *in, *out, init_frame, say);
   if (!sum.error.empty()) {
     sum.error_status = 1;
     return sum;
   }
+  const base::AckermannLimits kin = base::base_config_from_params(ctl->params()).kin;
   sum.error = link.open(*ctl, say);
   if (!sum.error.empty()) {
     sum.error_status = 1;
@@ -451,7 +464,7 @@ SimSummary run_sim(const SimOptions& opt) {
       last_mode = m;
     }
     (m == Mode::Nav ? nav_frames : manip_frames) += 1;
-    const double clear = footprint_clearance(sc, nb.x_m, nb.y_m, nb.yaw_rad);
+    const double clear = footprint_clearance(sc, footprint, nb.x_m, nb.y_m, nb.yaw_rad);
     min_clear = std::min(min_clear, clear);
     const bool touching = clear <= 1e-6;
     if (touching && !base_touching) {

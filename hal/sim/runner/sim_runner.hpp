@@ -8,6 +8,8 @@
 
 #include "firmware/nav/nav_types.hpp"
 #include "hal/posix/link_setup.hpp"
+#include "hal/robot/robot_description.hpp"
+#include "hal/sim/mujoco/scene_mjcf.hpp"
 #include "hal/sim/scenario.hpp"
 
 namespace harmoni::hal {
@@ -17,6 +19,10 @@ const char* condition_name(SimCondition c);
 
 struct SimOptions {
   Scenario scenario;
+  // The robot (DESIGN §4a): the MJCF mounts, the sensor models, the footprint of the collision
+  // metrics and the emulated Hunter come from it, and so do the firmware's geometry parameters
+  // (init frames before the loop, recorded in the trace when they differ from the defaults).
+  RobotDescription robot = builtin_robot();
   SimCondition condition = SimCondition::kHaptic;
   std::uint64_t seed = 1;
   std::string log_path;    // empty: no log
@@ -73,6 +79,10 @@ std::string scenario_map(const Scenario& sc, nav::OccupancyGrid& grid);
 std::string write_ros_map(const nav::OccupancyGrid& grid, const std::string& yaml_path);
 
 // The pre-grasp base pose for a scenario: the object 0.32 m in front of the FRA's base.
-void pregrasp_pose(const Scenario& sc, double& x_m, double& y_m, double& yaw_rad);
+void pregrasp_pose(const Scenario& sc, double& x_m, double& y_m, double& yaw_rad,
+                   const RobotDescription& robot = builtin_robot());
+
+// The MuJoCo scene of a scenario with this robot: FRA mount, deck, bin, chassis, camera.
+sim::SceneConfig scene_for(const Scenario& sc, const RobotDescription& robot);
 
 }  // namespace harmoni::hal
