@@ -17,8 +17,10 @@ gtest_discover_tests(harmoni_sim_job_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIM
 add_executable(harmoni_robot_agreement_tests robot_agreement_test.cpp)
 target_link_libraries(harmoni_robot_agreement_tests PRIVATE harmoni_test_support harmoni_sim_runner)
 gtest_discover_tests(harmoni_robot_agreement_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+# The shipped robot file with one bad value, made at test time so that it never drifts.
 add_test(NAME sim_cli_rejects_bad_robot_file
-         COMMAND harmoni sim --robot ${CMAKE_CURRENT_SOURCE_DIR}/data/robot_bad_lidar.toml)
+         COMMAND sh -c "sed 's/^x_m = 0.25$/x_m = \"abc\"/' '${PROJECT_SOURCE_DIR}/hal/robot/hunter-panda.toml' > robot_bad_lidar.toml && '$<TARGET_FILE:harmoni>' sim --robot robot_bad_lidar.toml"
+         WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties(sim_cli_rejects_bad_robot_file PROPERTIES PASS_REGULAR_EXPRESSION
   "robot_bad_lidar.toml:[0-9]+: lidar.x_m: expected a number in \\[-1.0, 1.5\\] m, got 'abc'")
 add_test(NAME sim_cli_paper_completes COMMAND harmoni sim --quiet --json)
