@@ -6,6 +6,7 @@
 
 #include "hal/loop/trace_file.hpp"
 #include "hal/posix/log_writer.hpp"
+#include "hal/robot/robot_params.hpp"
 
 namespace harmoni::hal {
 namespace {
@@ -65,6 +66,12 @@ LoopResult run_frames(app::Controller& ctl, World& world, const LoopOptions& opt
       if (!realtime) outs.log->drain();  // offline: nothing may be dropped
     }
   };
+  if (opt.robot != nullptr) {
+    if (std::string e = apply_robot_params(*opt.robot, ctl, *in, *out, record); !e.empty()) {
+      fail(res, std::move(e), 1);
+      return res;
+    }
+  }
   if (std::string e = link.apply_params(ctl, *in, *out, record, say); !e.empty()) {
     fail(res, std::move(e), 1);
     return res;

@@ -12,6 +12,7 @@
 #include "hal/loop/world.hpp"
 #include "hal/posix/link_setup.hpp"
 #include "hal/posix/rt_runner.hpp"
+#include "hal/robot/robot_description.hpp"
 
 namespace harmoni::hal {
 
@@ -27,10 +28,13 @@ struct LoopOptions {
   std::uint64_t max_frames = 0;  // 0: until the world ends, finishes or stop() says so
   std::string log_path;          // empty: no log
   std::string trace_path;        // empty: no input trace
-  LinkOptions link;              // the host link and the persisted parameter file; empty: none
-  LinkSay say;                   // the link's and the real-time setup's messages
-  double linger_s = 0.0;         // after the run, keep answering the link this long
-  std::function<bool()> stop;    // polled before every frame: true ends the run (a signal)
+  // The robot description whose geometry parameters go in as init frames before the persisted
+  // ones (only those that differ from the table); nullptr: the table's defaults.
+  const RobotDescription* robot = nullptr;
+  LinkOptions link;            // the host link and the persisted parameter file; empty: none
+  LinkSay say;                 // the link's and the real-time setup's messages
+  double linger_s = 0.0;       // after the run, keep answering the link this long
+  std::function<bool()> stop;  // polled before every frame: true ends the run (a signal)
 };
 
 struct LoopResult {

@@ -9,10 +9,17 @@
 #include <thread>
 #include <vector>
 
+#include "hal/common/init_frames.hpp"
 #include "hal/posix/host_link_protocol.hpp"
 #include "hal/posix/log_writer.hpp"
 
 namespace harmoni::hal {
+namespace {
+
+// Commit ids of the parameter file's init frames (the robot description's start at 0xE0000000).
+constexpr std::uint32_t kParamFileCommitBase = 0xF0000000u;
+
+}  // namespace
 
 LinkSay print_say(const char* program, std::FILE* info) {
   return [program, info](const char* kind, const std::string& line) {
@@ -64,39 +71,17 @@ std::string TargetLink::apply_params(
     const std::function<void(const app::CycleInput&, const app::CycleOutput&)>& each,
     const LinkSay& say) {
   if (!params_.loaded) return {};
-  char why[256];
-  std::vector<core::ParamAssignment> changes;
-  for (int live = 0; live < 2; ++live) {
-    for (const auto& a : params_.values) {
-      const auto r = core::ParamStore::check(a, false);
-      if (!r.ok()) {
-        return "the firmware refused parameter file '" + opt_.params_path +
-               "': " + core::format_param_result(r, why, sizeof why);
-      }
-      const core::ParamDef* d = core::find_param(a.id);
-      if (d->live == (live == 1) && a.value.value != ctl.params().value_at(core::param_index(a.id)))
-        changes.push_back(a);
-    }
-  }
-  std::size_t i = 0;
-  std::uint32_t commit = 0xF0000000u;
-  while (i < changes.size()) {
-    in = app::CycleInput{};
-    in.params.commit_id = ++commit;
-    for (; i < changes.size() && !in.params.items.full(); ++i)
-      in.params.items.push_back(changes[i]);
-    ctl.step(in, out);
-    if (each) each(in, out);
-    if (!out.param_ack.result.ok()) {
-      return "the firmware refused parameter file '" + opt_.params_path +
-             "': " + core::format_param_result(out.param_ack.result, why, sizeof why);
-    }
+  std::size_t changed = 0;
+  const std::string why =
+      commit_init_params(ctl, in, out, params_.values, kParamFileCommitBase, each, &changed);
+  if (!why.empty()) {
+    return "the firmware refused parameter file '" + opt_.params_path + "': " + why;
   }
   char line[512];
   char dropped[64] = "";
   if (params_.dropped > 0) std::snprintf(dropped, sizeof dropped, ", %zu dropped", params_.dropped);
   std::snprintf(line, sizeof line, "parameters loaded from %s (copy %c, seq %u, %zu changed%s)",
-                opt_.params_path.c_str(), params_.copy, params_.seq, changes.size(), dropped);
+                opt_.params_path.c_str(), params_.copy, params_.seq, changed, dropped);
   say("info", line);
   return {};
 }

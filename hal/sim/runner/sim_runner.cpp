@@ -14,6 +14,43 @@
 #include "hal/sim/runner/sim_world.hpp"
 
 namespace harmoni::hal {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kPregraspAhead_m = 0.32;
+
+}  // namespace
+
+sim::SceneConfig scene_for(const Scenario& sc, const RobotDescription& robot) {
+  sim::SceneConfig c;
+  c.base_length_m = robot.base.footprint_length_m;
+  c.base_width_m = robot.base.footprint_width_m;
+  c.base_center_offset_m = robot.footprint_center_offset_m();
+  c.base_deck_height_m = robot.fra.z_m;  // link0 sits on the deck
+  c.fra_mount_x_m = robot.fra.x_m;
+  c.fra_mount_y_m = robot.fra.y_m;
+  c.bin_x_m = robot.bin.x_m;
+  c.bin_y_m = robot.bin.y_m;
+  c.camera_x_m = robot.camera.x_m;
+  c.camera_y_m = robot.camera.y_m;
+  c.camera_z_m = robot.camera.z_m;
+  c.camera_fovy_deg = robot.camera_vfov_rad() * 180.0 / kPi;
+  c.stand_x_m = sc.object_x_m;
+  c.stand_y_m = sc.object_y_m;
+  c.stand_height_m = sc.object_z_m;
+  c.base_x_m = sc.start_x_m;
+  c.base_y_m = sc.start_y_m;
+  c.base_yaw_rad = sc.start_yaw_rad;
+  return c;
+}
+
+void pregrasp_pose(const Scenario& sc, double& x_m, double& y_m, double& yaw_rad,
+                   const RobotDescription& robot) {
+  // Facing +x at the object (the paper's room: the object faces the start).
+  yaw_rad = 0.0;
+  x_m = sc.object_x_m - kPregraspAhead_m - robot.fra.x_m;
+  y_m = sc.object_y_m - robot.fra.y_m;
+}
 
 std::string scenario_map(const Scenario& sc, nav::OccupancyGrid& grid) {
   if (!sc.map_yaml.empty()) {
@@ -146,6 +183,7 @@ SimSummary run_sim(const SimOptions& opt) {
   lo.link = opt.link;
   lo.say = opt.say;
   lo.linger_s = opt.linger_s;
+  lo.robot = &opt.robot;
   lo.stop = opt.stop;
   const LoopResult r = run_frames(*ctl, *world, lo);
   if (!r.started) {

@@ -8,6 +8,7 @@
 #include "firmware/base/hunter_frames.hpp"
 #include "firmware/modes/poses.hpp"
 #include "generated/panda_kinematics.hpp"
+#include "hal/robot/robot_world.hpp"
 #include "hal/sim/mujoco/arm_plant.hpp"
 #include "hal/socketcan/socketcan_bus.hpp"
 
@@ -17,30 +18,18 @@ namespace {
 using modes::Mode;
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kFraMountX_m = 0.62;  // FRA link0 on the Hunter's deck, ahead of the rear axle
-constexpr double kFraMountY_m = -0.25;
-constexpr double kPregraspAhead_m = 0.32;
 constexpr std::uint32_t kScanEveryFrames = 143;   // ~7 Hz
 constexpr std::uint32_t kMarkerEveryFrames = 33;  // ~30 Hz
 constexpr std::uint32_t kPoseEveryFrames = 100;   // localisation at 10 Hz
 
-sim::SceneConfig scene_for(const Scenario& sc) {
-  sim::SceneConfig c;
-  c.fra_mount_x_m = kFraMountX_m;
-  c.fra_mount_y_m = kFraMountY_m;
-  c.bin_x_m = kFraMountX_m - 0.198;  // under the TCP at the bin pose (scene_mjcf.hpp)
-  c.bin_y_m = kFraMountY_m + 0.580;
-  c.stand_x_m = sc.object_x_m;
-  c.stand_y_m = sc.object_y_m;
-  c.stand_height_m = sc.object_z_m;
-  c.base_x_m = sc.start_x_m;
-  c.base_y_m = sc.start_y_m;
-  c.base_yaw_rad = sc.start_yaw_rad;
-  return c;
-}
-
 Eigen::Vector3d world_to_frame(const sim::FramePose& f, const Eigen::Vector3d& w) {
   return f.R.transpose() * (w - f.p);
+}
+
+sim::HunterEmulatorConfig emulator_config(const RobotDescription& robot) {
+  sim::HunterEmulatorConfig c;
+  c.geometry = hunter_geometry(robot);
+  return c;
 }
 
 OperatorConfig operator_config(const SimOptions& opt) {
@@ -51,20 +40,17 @@ OperatorConfig operator_config(const SimOptions& opt) {
 
 }  // namespace
 
-void pregrasp_pose(const Scenario& sc, double& x_m, double& y_m, double& yaw_rad) {
-  // Facing +x at the object (the paper's room: the object faces the start).
-  yaw_rad = 0.0;
-  x_m = sc.object_x_m - kPregraspAhead_m - kFraMountX_m;
-  y_m = sc.object_y_m - kFraMountY_m;
-}
-
 SimWorld::SimWorld(const SimOptions& opt)
     : opt_(opt),
       sc_(opt.scenario),
       plant_(std::make_unique<sim::ArmPlant>()),
       grid_(std::make_shared<nav::OccupancyGrid>()),
       op_(opt.scenario, operator_config(opt), opt.seed),
+      emu_(emulator_config(opt.robot)),
       rng_(opt.seed * 7919u + 17u),
+      lidar_(lidar_model(opt.robot)),
+      camera_(camera_model(opt.robot)),
+      footprint_(base_footprint(opt.robot)),
       debug_(std::getenv("HARMONI_SIM_DEBUG") != nullptr) {
   gen::panda::Pose home;
   gen::panda::Jacobian J;
@@ -77,7 +63,7 @@ SimWorld::SimWorld(const SimOptions& opt)
 SimWorld::~SimWorld() = default;
 
 std::string SimWorld::setup() {
-  if (std::string e = plant_->load("", scene_for(sc_)); !e.empty()) return e;
+  if (std::string e = plant_->load("", scene_for(sc_, opt_.robot)); !e.empty()) return e;
   if (std::string e = scenario_map(sc_, *grid_); !e.empty()) return e;
   emu_.set_pose(sim::Pose2D{sc_.start_x_m, sc_.start_y_m, sc_.start_yaw_rad});
   if (!opt_.base_can.empty()) {
@@ -97,7 +83,7 @@ std::string SimWorld::setup() {
 std::string SimWorld::init(app::Controller& ctl, TraceInit& init) {
   if (const char* e = ctl.set_map(*grid_)) return std::string("the planner refused the map: ") + e;
   nav::Pose2 goal;
-  pregrasp_pose(sc_, goal.x_m, goal.y_m, goal.yaw_rad);
+  pregrasp_pose(sc_, goal.x_m, goal.y_m, goal.yaw_rad, opt_.robot);
   ctl.set_goal(goal);
   init = TraceInit{grid_, true, goal};
   return {};
@@ -229,7 +215,7 @@ void SimWorld::measure(std::uint64_t f, const app::CycleOutput& out, const app::
     last_mode_ = m;
   }
   (m == Mode::Nav ? m_.nav_frames : m_.manip_frames) += 1;
-  const double clear = footprint_clearance(sc_, nb.x_m, nb.y_m, nb.yaw_rad);
+  const double clear = footprint_clearance(sc_, footprint_, nb.x_m, nb.y_m, nb.yaw_rad);
   m_.min_clear_m = std::min(m_.min_clear_m, clear);
   const bool touching = clear <= 1e-6;
   if (touching && !base_touching_) {

@@ -82,6 +82,7 @@ class SimWorld : public World {
   std::mt19937_64 rng_;
   const LidarModel lidar_;
   const CameraModel camera_;
+  const BaseFootprint footprint_;
   Eigen::Vector3d home_p_;
   Eigen::Matrix3d home_R_;
 
