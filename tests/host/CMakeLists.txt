@@ -10,6 +10,12 @@ target_link_libraries(harmoni_link_tests PRIVATE harmoni_test_support)
 gtest_discover_tests(harmoni_link_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
 if(HARMONI_BUILD_HOST)
+  # The report's SVG plotting kit on its own (host/cli/svg_plot.cpp).
+  add_executable(harmoni_svg_plot_tests svg_plot_test.cpp
+    ${PROJECT_SOURCE_DIR}/host/cli/svg_plot.cpp)
+  target_link_libraries(harmoni_svg_plot_tests PRIVATE harmoni_test_support)
+  gtest_discover_tests(harmoni_svg_plot_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+
   add_executable(harmoni_host_e2e_tests host_e2e_test.cpp host_tools_test.cpp e2e_util.cpp)
   target_link_libraries(harmoni_host_e2e_tests PRIVATE harmoni_test_support)
   target_compile_definitions(harmoni_host_e2e_tests PRIVATE
