@@ -19,6 +19,10 @@ find_library(SODIUM_LIBRARY NAMES sodium REQUIRED)
 find_path(SODIUM_INCLUDE_DIR sodium.h REQUIRED)
 target_include_directories(harmoni_hal PRIVATE ${SODIUM_INCLUDE_DIR})
 target_link_libraries(harmoni_hal PUBLIC ${SODIUM_LIBRARY})
+# toml++ (libtomlplusplus-dev; libtomlplusplus-dev:arm64 for the cross build): scenario files
+# (sim/scenario.cpp) and `harmoni ctl` parameter files, through common/toml_fields.hpp.
+find_package(tomlplusplus CONFIG REQUIRED)
+target_link_libraries(harmoni_hal PUBLIC tomlplusplus::tomlplusplus)
 
 # The target binary: the firmware on the posix HAL.
 add_executable(harmoni-fw posix/harmoni_fw_main.cpp)

@@ -25,6 +25,7 @@ PACKAGES=(
   libmujoco-dev                                      # the simulated plant
   libsodium-dev                                      # host-link authentication (crypto_auth)
   libboost-graph-dev                                 # Dijkstra benchmark peer
+  libtomlplusplus-dev   # TOML files: simulator scenarios, `harmoni ctl` parameter files
   user-mode-linux can-utils iproute2 kmod            # a real kernel CAN stack for the CAN tests
   clang-format clang-tidy                            # style and lint checks
   clang libclang-rt-14-dev                           # libFuzzer targets (tests/fuzz)
@@ -33,6 +34,8 @@ PACKAGES=(
 ARM64_PACKAGES=(libgtest-dev:arm64 libc6-dev:arm64 libstdc++-12-dev:arm64
                 libsodium-dev:arm64   # host-link MAC on the target
                 libccd-dev:arm64)     # footprint collision in firmware/nav
+ARM64_PACKAGES+=(libtomlplusplus-dev:arm64   # TOML files: scenarios (harmoni_hal is cross-built)
+)
 
 log() { printf '\n==> %s\n' "$*"; }
 

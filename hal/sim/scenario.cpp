@@ -7,7 +7,7 @@
 #include <iterator>
 #include <set>
 
-#include "hal/common/toml_lite.hpp"
+#include "hal/common/toml_fields.hpp"
 
 namespace harmoni::hal {
 namespace {
@@ -16,62 +16,79 @@ constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
 
 class Reader {
  public:
-  explicit Reader(const TomlDoc& doc) : doc_(doc) {}
+  explicit Reader(const TomlFields& doc) : doc_(doc) {}
 
-  // Reads an optional number; range-checked. Sets error_ on failure.
+  const TomlField* find(const std::string& key) const {
+    for (const TomlField& f : doc_.values) {
+      if (f.key == key) return &f;
+    }
+    return nullptr;
+  }
+  // Reads an optional number (an integer or a float); range-checked. Sets error_ on failure.
   void number(const std::string& key, double& out, double lo, double hi) {
-    const TomlValue* v = doc_.find(key);
-    used_.insert(key);
-    if (v == nullptr || !error_.empty()) return;
-    if (v->kind != TomlValue::Kind::Number) {
-      fail(*v, key, "must be a number");
-    } else if (!(v->num >= lo && v->num <= hi)) {
-      fail(*v, key, "= " + fmt(v->num) + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]");
+    const TomlField* f = use(key);
+    if (f == nullptr || !error_.empty()) return;
+    if (!f->node->is_number()) {
+      fail(*f, "must be a number");
+      return;
+    }
+    const double v = toml_number(*f->node);
+    if (!(v >= lo && v <= hi)) {
+      fail(*f, "= " + fmt(v) + " is outside [" + fmt(lo) + ", " + fmt(hi) + "]");
     } else {
-      out = v->num;
+      out = v;
     }
   }
   void text(const std::string& key, std::string& out) {
-    const TomlValue* v = doc_.find(key);
-    used_.insert(key);
-    if (v == nullptr || !error_.empty()) return;
-    if (v->kind != TomlValue::Kind::String) {
-      fail(*v, key, "must be a string in quotes");
+    const TomlField* f = use(key);
+    if (f == nullptr || !error_.empty()) return;
+    if (!f->node->is_string()) {
+      fail(*f, "must be a string in quotes");
     } else {
-      out = v->str;
+      out = *f->node->value<std::string>();
     }
   }
   void array(const std::string& key, std::vector<double>& out) {
-    const TomlValue* v = doc_.find(key);
-    used_.insert(key);
-    if (v == nullptr || !error_.empty()) return;
-    if (v->kind != TomlValue::Kind::NumberArray) {
-      fail(*v, key, "must be an array of numbers");
+    const TomlField* f = use(key);
+    if (f == nullptr || !error_.empty()) return;
+    const toml::array* a = f->node->as_array();
+    bool numbers = a != nullptr;
+    std::vector<double> v;
+    for (std::size_t i = 0; numbers && i < a->size(); ++i) {
+      numbers = (*a)[i].is_number();
+      v.push_back(toml_number((*a)[i]));
+    }
+    if (!numbers) {
+      fail(*f, "must be an array of numbers");
     } else {
-      out = v->array;
+      out = v;
     }
   }
-  void fail(const TomlValue& v, const std::string& key, const std::string& what) {
-    if (error_.empty()) error_ = "line " + std::to_string(v.line) + ": " + key + " " + what;
+  void fail(const TomlField& f, const std::string& what) {
+    if (error_.empty()) error_ = "line " + std::to_string(f.line) + ": " + f.key + " " + what;
   }
   void fail_plain(const std::string& what) {
     if (error_.empty()) error_ = what;
   }
   // Every key of the file must have been read: a misspelt key is an error, not a silent default.
   void check_unused() {
-    for (const auto& [key, v] : doc_.values()) {
-      if (used_.count(key) == 0) fail(v, key, "is not a scenario field");
+    for (const TomlField& f : doc_.values) {
+      if (used_.count(f.key) == 0) fail(f, "is not a scenario field");
     }
   }
   const std::string& error() const { return error_; }
 
  private:
+  const TomlField* use(const std::string& key) {
+    used_.insert(key);
+    return find(key);
+  }
   static std::string fmt(double d) {
     char b[32];
     std::snprintf(b, sizeof b, "%g", d);
     return b;
   }
-  const TomlDoc& doc_;
+  const TomlFields& doc_;
   std::set<std::string> used_;
   std::string error_;
 };
@@ -91,8 +108,8 @@ const char* obstacle_kind_name(ObstacleKind k) {
 }
 
 std::string parse_scenario(const std::string& text, const std::string& base_dir, Scenario& out) {
-  TomlDoc doc;
-  const std::string perr = doc.parse(text);
+  TomlFields doc;
+  const std::string perr = parse_toml_fields(text, "scenario", doc);
   if (!perr.empty()) return "line " + perr;
   Scenario s = paper_scenario();  // fields a file leaves out keep the paper's values
   s.name.clear();
@@ -116,8 +133,13 @@ std::string parse_scenario(const std::string& text, const std::string& base_dir,
   r.number("object.marker_id", marker, 0.0, 1023.0);
   s.marker_id = static_cast<unsigned>(marker);
   r.number("lidar.height", s.lidar_height_m, 0.05, 2.0);
-  for (const std::string& name : doc.subtables("obstacles")) {
-    const std::string p = "obstacles." + name + ".";
+  // One table per obstacle, [obstacles.NAME], in file order.
+  for (const TomlField& table : doc.tables) {
+    if (table.key.rfind("obstacles.", 0) != 0) continue;
+    const std::string name = table.key.substr(std::strlen("obstacles."));
+    // A table inside an obstacle is none: its fields are refused as unknown below.
+    if (name.find('.') != std::string::npos) continue;
+    const std::string p = table.key + ".";
     Obstacle o;
     o.name = name;
     std::string kind = "known";
@@ -129,7 +151,7 @@ std::string parse_scenario(const std::string& text, const std::string& base_dir,
     } else if (kind == "unknown") {
       o.kind = ObstacleKind::Unknown;
     } else {
-      r.fail(*doc.find(p + "kind"), p + "kind", "must be \"known\", \"semi_known\" or \"unknown\"");
+      r.fail(*r.find(p + "kind"), "must be \"known\", \"semi_known\" or \"unknown\"");
     }
     r.number(p + "x", o.x_m, -100.0, 100.0);
     r.number(p + "y", o.y_m, -100.0, 100.0);
@@ -137,6 +159,9 @@ std::string parse_scenario(const std::string& text, const std::string& base_dir,
     r.number(p + "size_y", o.size_y_m, 0.01, 20.0);
     r.number(p + "height", o.height_m, 0.01, 5.0);
     s.obstacles.push_back(o);
+  }
+  if (const TomlField* f = r.find("obstacles")) {  // [[obstacles]] or obstacles = [...]
+    r.fail(*f, "must be one table per obstacle: [obstacles.NAME]");
   }
   std::vector<double> path;
   r.array("operator.path", path);

@@ -142,11 +142,41 @@ TEST(Scenario, BadFilesGetAnErrorNamingLineAndField) {
             "line 3: obstacles.b.kind must be \"known\", \"semi_known\" or \"unknown\"");
   EXPECT_EQ(parse_error("name = \"x\"\n[operator]\npath = [1, 2, 3]\n"),
             "operator.path must hold x, y pairs");
+  // A TOML syntax error: the line and toml++'s description.
   EXPECT_EQ(parse_error("name = \"x\"\n[start\n"),
-            "line 2: a table header is written [name] (arrays of tables are not supported)");
+            "line 2: Error while parsing table header: expected ']', saw '\\n'");
+  EXPECT_EQ(parse_error("name = \"x\"\n[start]\nx = 1\nx = 2\n").rfind("line 4: ", 0), 0u);
+  // Obstacles are tables, [obstacles.NAME]; an array of tables is refused where it starts.
+  EXPECT_EQ(parse_error("name = \"x\"\n[[obstacles]]\nx = 1\n"),
+            "line 2: obstacles must be one table per obstacle: [obstacles.NAME]");
   EXPECT_EQ(parse_error("[start]\nx = 1\n"), "the scenario has no name (name = \"...\")");
   Scenario s;
   EXPECT_NE(load_scenario("/no/such/file.toml", s).find("cannot open scenario"), std::string::npos);
+}
+
+TEST(Scenario, ObstaclesKeepTheFilesOrderAndIntegersAreNumbers) {
+  Scenario s;
+  ASSERT_EQ(parse_scenario("name = \"x\"\n[obstacles.zz]\nx = 1\nsize_x = 2\n"
+                           "[obstacles.aa]\nkind = \"unknown\"\n",
+                           ".", s),
+            "");
+  ASSERT_EQ(s.obstacles.size(), 2u);
+  EXPECT_EQ(s.obstacles[0].name, "zz");
+  EXPECT_EQ(s.obstacles[0].x_m, 1.0);
+  EXPECT_EQ(s.obstacles[0].size_x_m, 2.0);
+  EXPECT_EQ(s.obstacles[1].name, "aa");
+  EXPECT_EQ(s.obstacles[1].kind, ObstacleKind::Unknown);
+}
+
+TEST(Scenario, AFilesErrorNamesTheFileTheLineAndTheField) {
+  const std::string path = ::testing::TempDir() + "harmoni_bad_scenario.toml";
+  {
+    std::ofstream f(path);
+    f << "name = \"bad\"\n\n[obstacles.box]\nx = 1.0\nsize_x = \"wide\"\n";
+  }
+  Scenario s;
+  EXPECT_EQ(load_scenario(path, s), path + ": line 5: obstacles.box.size_x must be a number");
+  std::remove(path.c_str());
 }
 
 TEST(Scenario, WrittenMapReadsBackCellForCellAndBadPathsSayWhy) {

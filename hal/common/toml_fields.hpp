@@ -1,0 +1,32 @@
+#pragma once
+// TOML files (simulator scenarios, `harmoni ctl` parameter files), parsed by toml++ and laid out
+// for readers that check every field: each value under its dotted name ("obstacles.box1.x"),
+// with its line, in file order, so a reader can name the line and the field it refuses.
+#include <toml++/toml.h>
+
+#include <string>
+#include <vector>
+
+namespace harmoni::hal {
+
+struct TomlField {
+  std::string key;                   // dotted, from the document's root
+  const toml::node* node = nullptr;  // in TomlFields::doc
+  int line = 0;                      // of the key
+};
+
+struct TomlFields {
+  toml::table doc;
+  std::vector<TomlField> values;  // every value that is not a table (arrays included)
+  std::vector<TomlField> tables;  // every table ([a.b], implicit, dotted or inline)
+};
+
+// An integer or float node's value as a double (every integer, rounded where it has to be);
+// NaN for any other node.
+double toml_number(const toml::node& n);
+
+// Parses `text` (`source` names it in toml++'s own messages); returns "" on success, else
+// "LINE: what is wrong".
+std::string parse_toml_fields(const std::string& text, const std::string& source, TomlFields& out);
+
+}  // namespace harmoni::hal
