@@ -19,10 +19,10 @@
 
 #include "firmware/core/params.hpp"
 #include "hal/common/atomic_file.hpp"
-#include "hal/common/toml_lite.hpp"
 #include "hal/posix/host_link_client.hpp"
 #include "hal/posix/host_link_key.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/param_toml.hpp"
 
 namespace harmoni::cli {
 namespace {
@@ -140,40 +140,6 @@ std::string json_value(const core::ParamDef& d, double v) {
   std::snprintf(b, sizeof b, "%.15g", v);  // shortest of %.15g / %.17g that reads back exactly
   if (std::strtod(b, nullptr) != v) std::snprintf(b, sizeof b, "%.17g", v);
   return b;
-}
-
-struct TomlEntry {
-  const core::ParamDef* def = nullptr;
-  core::ParamValue value;
-  int line = 0;
-};
-
-// A parameter file: `name = value` lines, [section] headers prefixing dotted names, # comments
-// (read by the project's one TOML reader, hal/common/toml_lite).
-std::string parse_toml(const std::string& path, std::vector<TomlEntry>& out) {
-  std::ifstream f(path);
-  if (!f) return "cannot read '" + path + "': " + std::strerror(errno);
-  const std::string text{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-  hal::TomlDoc doc;
-  const std::string e = doc.parse(text);
-  if (!e.empty()) return path + ":" + e;
-  for (const std::string& name : doc.keys()) {
-    const hal::TomlValue& v = *doc.find(name);
-    const std::string at = path + ":" + std::to_string(v.line) + ": ";
-    TomlEntry t;
-    t.line = v.line;
-    t.def = core::find_param(name.c_str());
-    if (t.def == nullptr) return at + unknown_param(name);
-    if (v.kind == hal::TomlValue::Kind::Bool) {
-      t.value = {core::ParamType::Bool, v.boolean ? 1.0 : 0.0};
-    } else if (v.kind == hal::TomlValue::Kind::Number) {
-      t.value = {v.integer ? core::ParamType::Int : core::ParamType::Float, v.num};
-    } else {
-      return at + name + " needs a number, true or false";
-    }
-    out.push_back(t);
-  }
-  return {};
 }
 
 struct Ctl {
@@ -323,32 +289,8 @@ struct Ctl {
       err(e);
       return 1;
     }
-    std::FILE* f = af.file();
-    std::fprintf(f, "# HARMONI parameters read from %s (table hash %08x)\n",
-                 client.endpoint().c_str(), core::param_table_hash());
-    // One [section] per prefix (TOML defines each table once), in first-appearance order.
-    auto section_of = [](const std::string& name) {
-      const std::size_t dot = name.rfind('.');
-      return dot == std::string::npos ? std::string() : name.substr(0, dot);
-    };
-    std::vector<std::string> sections;
-    for (const auto& d : core::kParamTable) {
-      const std::string sec = section_of(d.name);
-      if (std::find(sections.begin(), sections.end(), sec) == sections.end()) {
-        sections.push_back(sec);
-      }
-    }
-    for (const std::string& sec : sections) {
-      if (!sec.empty()) std::fprintf(f, "\n[%s]\n", sec.c_str());
-      for (const auto& d : core::kParamTable) {
-        const std::string name = d.name;
-        if (section_of(name) != sec) continue;
-        std::fprintf(f, "# %s; [%g, %g] %s%s\n", d.description, d.min, d.max, d.unit,
-                     d.live ? "" : "; not live-tunable");
-        std::fprintf(f, "%s = %s\n", name.substr(sec.empty() ? 0 : sec.size() + 1).c_str(),
-                     format_value(d, value_of(d)).c_str());
-      }
-    }
+    write_param_toml(af.file(), client.endpoint(),
+                     [&](const core::ParamDef& d) { return value_of(d); });
     if (const std::string e = af.commit(); !e.empty()) {
       err(e);
       return 1;
@@ -363,8 +305,8 @@ struct Ctl {
   }
 
   int param_diff(const std::string& path) {
-    std::vector<TomlEntry> entries;
-    const std::string e = parse_toml(path, entries);
+    std::vector<ParamTomlEntry> entries;
+    const std::string e = read_param_toml(path, unknown_param, entries);
     if (!e.empty()) {
       err(e);
       return 2;
@@ -397,8 +339,8 @@ struct Ctl {
   }
 
   int param_load(const std::string& path) {
-    std::vector<TomlEntry> entries;
-    const std::string e = parse_toml(path, entries);
+    std::vector<ParamTomlEntry> entries;
+    const std::string e = read_param_toml(path, unknown_param, entries);
     if (!e.empty()) {
       err(e);
       return 2;

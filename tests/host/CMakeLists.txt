@@ -10,11 +10,11 @@ target_link_libraries(harmoni_link_tests PRIVATE harmoni_test_support)
 gtest_discover_tests(harmoni_link_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
 if(HARMONI_BUILD_HOST)
-  # The report's SVG plotting kit on its own (host/cli/svg_plot.cpp).
-  add_executable(harmoni_svg_plot_tests svg_plot_test.cpp
-    ${PROJECT_SOURCE_DIR}/host/cli/svg_plot.cpp)
-  target_link_libraries(harmoni_svg_plot_tests PRIVATE harmoni_test_support)
-  gtest_discover_tests(harmoni_svg_plot_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+  # Pure parts of the CLI on their own: the report's SVG plotting kit, the parameter files.
+  add_executable(harmoni_host_cli_tests svg_plot_test.cpp param_toml_test.cpp
+    ${PROJECT_SOURCE_DIR}/host/cli/svg_plot.cpp ${PROJECT_SOURCE_DIR}/host/cli/param_toml.cpp)
+  target_link_libraries(harmoni_host_cli_tests PRIVATE harmoni_test_support)
+  gtest_discover_tests(harmoni_host_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
   add_executable(harmoni_host_e2e_tests host_e2e_test.cpp host_tools_test.cpp e2e_util.cpp)
   target_link_libraries(harmoni_host_e2e_tests PRIVATE harmoni_test_support)

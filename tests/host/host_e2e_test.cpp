@@ -299,7 +299,9 @@ TEST_P(HostLinkE2E, LoadRefusesABadFileWithItsLineNumber) {
                        "no_equals_here\n");
   auto r = ctl("param load " + file);
   EXPECT_EQ(r.rc, 2);
-  EXPECT_NE(r.out.find(file + ":4: expected 'name = value'"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(file + ":4: Error while parsing key-value pair: expected '='"),
+            std::string::npos)
+      << r.out;
   write_text(file, name + " = " + num(d.max * 10 + 1) + "\n");
   r = ctl("param load " + file);
   EXPECT_EQ(r.rc, 1);
