@@ -21,11 +21,12 @@ find_path(SODIUM_INCLUDE_DIR sodium.h REQUIRED)
 target_include_directories(harmoni_hal PRIVATE ${SODIUM_INCLUDE_DIR})
 target_link_libraries(harmoni_hal PUBLIC ${SODIUM_LIBRARY})
 # toml++ (libtomlplusplus-dev; libtomlplusplus-dev:arm64 for the cross build): the robot file
-# (robot/robot_description.cpp). Debian ships it as a shared library with a CMake config in
-# /usr/lib/<arch>/cmake/tomlplusplus; the aarch64 toolchain file's CMAKE_LIBRARY_ARCHITECTURE
+# (robot/robot_description.cpp), scenario files (sim/scenario.cpp) and `harmoni ctl` parameter
+# files, through common/toml_fields.hpp. Debian ships it as a shared library with a CMake config
+# in /usr/lib/<arch>/cmake/tomlplusplus; the aarch64 toolchain file's CMAKE_LIBRARY_ARCHITECTURE
 # picks the arm64 one.
 find_package(tomlplusplus 3.3 REQUIRED CONFIG)
-target_link_libraries(harmoni_hal PRIVATE tomlplusplus::tomlplusplus)
+target_link_libraries(harmoni_hal PUBLIC tomlplusplus::tomlplusplus)
 
 # The target binary: the firmware on the posix HAL.
 add_executable(harmoni-fw posix/harmoni_fw_main.cpp)

@@ -29,7 +29,7 @@ PACKAGES=(
   libccd-dev                                         # convex collision (footprint, capsules)
   libmujoco-dev                                      # the simulated plant
   libsodium-dev                                      # host-link authentication (crypto_auth)
-  libtomlplusplus-dev                                # toml++: the robot file (hal/robot)
+  libtomlplusplus-dev                                # toml++: robot, scenario, parameter files
   libboost-graph-dev                                 # Dijkstra benchmark peer
   user-mode-linux can-utils iproute2 kmod            # a real kernel CAN stack for the CAN tests
   clang-format clang-tidy                            # style and lint checks
@@ -39,7 +39,7 @@ PACKAGES=(
 ARM64_PACKAGES=(libgtest-dev:arm64 libc6-dev:arm64 libstdc++-12-dev:arm64
                 libsodium-dev:arm64   # host-link MAC on the target
                 libccd-dev:arm64      # footprint collision in firmware/nav
-                libtomlplusplus-dev:arm64)  # the robot file, read by harmoni-fw
+                libtomlplusplus-dev:arm64)  # TOML files (harmoni_hal is cross-built)
 
 log() { printf '\n==> %s\n' "$*"; }
 
