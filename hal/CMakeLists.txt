@@ -20,9 +20,15 @@ find_path(SODIUM_INCLUDE_DIR sodium.h REQUIRED)
 target_include_directories(harmoni_hal PRIVATE ${SODIUM_INCLUDE_DIR})
 target_link_libraries(harmoni_hal PUBLIC ${SODIUM_LIBRARY})
 
+# Command-line parsing (posix/cli_args.hpp) for harmoni-fw and the harmoni CLI: CLI11
+# (libcli11-dev), header-only and arch-independent, so the aarch64 build uses the same headers.
+find_package(CLI11 CONFIG REQUIRED)
+add_library(harmoni_cli_args INTERFACE)
+target_link_libraries(harmoni_cli_args INTERFACE harmoni_hal CLI11::CLI11)
+
 # The target binary: the firmware on the posix HAL.
 add_executable(harmoni-fw posix/harmoni_fw_main.cpp)
-target_link_libraries(harmoni-fw PRIVATE harmoni_hal)
+target_link_libraries(harmoni-fw PRIVATE harmoni_hal harmoni_cli_args)
 if(HARMONI_BUILD_HOST)
   add_subdirectory(sim/mujoco)
   add_subdirectory(sim/runner)

@@ -6,12 +6,10 @@
 //              [--params FILE] [--linger SECONDS]
 //                                             the executive at 1 kHz on synthetic input, with
 //                                             the host link and persisted parameters
-#include <cerrno>
 #include <cinttypes>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <string>
 #include <thread>
@@ -19,6 +17,7 @@
 
 #include "firmware/app/controller.hpp"
 #include "hal/loop/frame_loop.hpp"
+#include "hal/posix/cli_args.hpp"
 #include "hal/posix/link_setup.hpp"
 #include "hal/posix/rt_runner.hpp"
 #include "hal/replay/replay_runner.hpp"
@@ -28,19 +27,12 @@ namespace {
 
 using harmoni::hal::RtConfig;
 
-void usage(std::FILE* f) {
-  std::fprintf(f,
-               "usage: harmoni-fw --jitter-test SECONDS\n"
-               "       harmoni-fw --replay TRACE [--log FILE]\n"
-               "       harmoni-fw --synthetic SECONDS [--seed N] [--log FILE]\n"
-               "                  [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n"
-               "\n"
-               "  --link ADDR:PORT  serve the host link (UDP; port 0 picks a free one)\n"
-               "  --key FILE        shared key for commands that change anything\n"
-               "  --params FILE     load persisted parameters at start, save accepted changes\n"
-               "  --linger S        after the run, keep answering the link for S seconds\n"
-               "                    (status, parameters, log download); SIGINT/SIGTERM end it\n");
-}
+constexpr const char* kDescription =
+    "harmoni-fw: the firmware core on the posix HAL, in one of three modes:\n"
+    "  harmoni-fw --jitter-test SECONDS\n"
+    "  harmoni-fw --replay TRACE [--log FILE]\n"
+    "  harmoni-fw --synthetic SECONDS [--seed N] [--log FILE]\n"
+    "             [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n";
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -135,66 +127,53 @@ int synthetic(double seconds, const SyntheticOptions& opt) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string mode;
-  std::string mode_arg;
-  std::string log_path;
+  CLI::App app{kDescription, "harmoni-fw"};
+  harmoni::hal::cli::set_defaults(app);
+  namespace hc = harmoni::hal::cli;
+  double jitter_s = 0.0;
+  double synthetic_s = 0.0;
+  std::string trace_path;
   SyntheticOptions opt;
-  bool synthetic_only = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_val = i + 1 < argc;
-    if ((a == "--jitter-test" || a == "--replay" || a == "--synthetic") && has_val) {
-      if (!mode.empty()) {
-        std::fprintf(stderr, "harmoni-fw: give only one of --jitter-test, --replay, --synthetic\n");
-        return 2;
-      }
-      mode = a;
-      mode_arg = argv[++i];
-    } else if (a == "--log" && has_val) {
-      log_path = argv[++i];
-    } else if (a == "--seed" && has_val) {
-      char* end = nullptr;
-      opt.seed = std::strtoull(argv[++i], &end, 10);
-      if (*end != '\0') {
-        std::fprintf(stderr, "harmoni-fw: --seed needs a whole number, got '%s'\n", argv[i]);
-        return 2;
-      }
-    } else if ((a == "--link" || a == "--key" || a == "--params") && has_val) {
-      (a == "--link" ? opt.link : a == "--key" ? opt.key_path : opt.params_path) = argv[++i];
-      synthetic_only = true;
-    } else if (a == "--linger" && has_val) {
-      if (!harmoni::hal::parse_duration_s(argv[++i], opt.linger_s)) {
-        std::fprintf(stderr, "harmoni-fw: --linger needs seconds (0 < s <= 86400), got '%s'\n",
-                     argv[i]);
-        return 2;
-      }
-      synthetic_only = true;
-    } else if (a == "--help" || a == "-h") {
-      usage(stdout);
-      return 0;
-    } else {
-      std::fprintf(stderr, "harmoni-fw: unknown or incomplete argument '%s'\n", a.c_str());
-      usage(stderr);
-      return 2;
-    }
+  auto* jitter = hc::add_run_length(app, "--jitter-test", jitter_s,
+                                    "wake-up latency of the 1 kHz loop for SECONDS: min, p50, "
+                                    "p99, p99.9, max and the overrun count");
+  auto* replay_opt = app.add_option("--replay", trace_path,
+                                    "run a recorded input trace, print the chained output hash")
+                         ->type_name("TRACE");
+  auto* synth = hc::add_run_length(app, "--synthetic", synthetic_s,
+                                   "the executive at 1 kHz on synthetic input for SECONDS");
+  hc::add_u64(app, "--seed", opt.seed, "the synthetic input's seed (default 1)");
+  app.add_option("--log", opt.log_path, "write the log here")->type_name("FILE");
+  auto* link =
+      app.add_option("--link", opt.link, "serve the host link (UDP; port 0 picks a free one)")
+          ->type_name("ADDR:PORT");
+  auto* key = app.add_option("--key", opt.key_path, "shared key for commands that change anything")
+                  ->type_name("FILE");
+  auto* params = app.add_option("--params", opt.params_path,
+                                "load persisted parameters at start, save accepted changes")
+                     ->type_name("FILE");
+  auto* linger = hc::add_duration(app, "--linger", opt.linger_s,
+                                  "after the run, keep answering the link for S seconds (status, "
+                                  "parameters, log download); SIGINT/SIGTERM end it");
+  if (const int rc = hc::parse(app, argc - 1, argv + 1); rc >= 0) return rc;
+
+  const std::size_t modes = jitter->count() + replay_opt->count() + synth->count();
+  if (modes > 1) {
+    std::fprintf(stderr, "harmoni-fw: give only one of --jitter-test, --replay, --synthetic\n");
+    return 2;
   }
-  double seconds = 0.0;
-  opt.log_path = log_path;
-  if (synthetic_only && mode != "--synthetic") {
+  if (modes == 0) {
+    std::fprintf(stderr,
+                 "harmoni-fw: give one of --jitter-test SECONDS, --replay TRACE or --synthetic "
+                 "SECONDS ('harmoni-fw --help' describes them)\n");
+    return 2;
+  }
+  if ((link->count() + key->count() + params->count() + linger->count()) > 0 &&
+      synth->count() == 0) {
     std::fprintf(stderr, "harmoni-fw: --link, --key, --params and --linger go with --synthetic\n");
     return 2;
   }
-  if (mode == "--replay") return replay(mode_arg, log_path);
-  if (mode == "--jitter-test" || mode == "--synthetic") {
-    if (!harmoni::hal::parse_run_length_s(mode_arg.c_str(), seconds)) {
-      std::fprintf(stderr,
-                   "harmoni-fw: %s needs a duration in seconds (0.001 <= s <= 86400: at least "
-                   "one frame), got '%s'\n",
-                   mode.c_str(), mode_arg.c_str());
-      return 2;
-    }
-    return mode == "--jitter-test" ? jitter_test(seconds) : synthetic(seconds, opt);
-  }
-  usage(stderr);
-  return 2;
+  if (replay_opt->count() > 0) return replay(trace_path, opt.log_path);
+  if (jitter->count() > 0) return jitter_test(jitter_s);
+  return synthetic(synthetic_s, opt);
 }

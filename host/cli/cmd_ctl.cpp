@@ -20,15 +20,21 @@
 #include "firmware/core/params.hpp"
 #include "hal/common/atomic_file.hpp"
 #include "hal/common/toml_lite.hpp"
+#include "hal/posix/cli_args.hpp"
 #include "hal/posix/host_link_client.hpp"
 #include "hal/posix/host_link_key.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/json_out.hpp"
 
 namespace harmoni::cli {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: harmoni ctl [--link ADDR:PORT] [--key FILE] [--json] [--timeout MS] COMMAND\n"
+constexpr const char* kDescription =
+    "harmoni ctl: talk to harmoni-fw or harmoni sim --link over the host link.\n"
+    "  harmoni ctl [--link ADDR:PORT] [--key FILE] [--json] [--timeout MS] COMMAND\n";
+
+constexpr const char* kCommands =
+    "Commands:\n"
     "  param list                       every parameter: value, default, range, unit, live\n"
     "  param get NAME\n"
     "  param set NAME VALUE [NAME VALUE ...]   one change, applied all or none\n"
@@ -38,26 +44,10 @@ constexpr const char* kUsage =
     "  status                           frame, mode, faults, task timing, log and link counters\n"
     "  mode force nav|manip             maintenance: force the mode\n"
     "  keygen FILE                      write a new random shared key (mode 0600)\n"
-    "--link defaults to 127.0.0.1:47800; commands that change anything need --key.\n";
+    "--link defaults to 127.0.0.1:47800; commands that change anything need --key.\n"
+    "A VALUE such as -.5 ('-' and no digit) goes after '--': param set NAME -- -.5";
 
 void err(const std::string& msg) { std::fprintf(stderr, "harmoni ctl: %s\n", msg.c_str()); }
-
-std::string json_str(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') {
-      o += '\\';
-      o += c;
-    } else if (static_cast<unsigned char>(c) < 0x20) {
-      char b[8];
-      std::snprintf(b, sizeof b, "\\u%04x", c);
-      o += b;
-    } else {
-      o += c;
-    }
-  }
-  return o + "\"";
-}
 
 std::size_t edit_distance(const std::string& a, const std::string& b) {
   std::vector<std::size_t> prev(b.size() + 1);
@@ -128,18 +118,11 @@ std::string format_value(const core::ParamDef& d, double v) {
   return b;
 }
 
-std::string json_value(const core::ParamDef& d, double v) {
-  if (d.type == core::ParamType::Bool) return v != 0.0 ? "true" : "false";
-  if (d.type == core::ParamType::Int) {
-    char b[64];
-    std::snprintf(b, sizeof b, "%.0f", v);
-    return b;
-  }
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.15g", v);  // shortest of %.15g / %.17g that reads back exactly
-  if (std::strtod(b, nullptr) != v) std::snprintf(b, sizeof b, "%.17g", v);
-  return b;
+// A value as JSON: a bool, an integer or a number (a float that is not finite: null).
+Json json_value(const core::ParamDef& d, double v) {
+  if (d.type == core::ParamType::Bool) return v != 0.0;
+  if (d.type == core::ParamType::Int) return static_cast<long long>(v);
+  return v;
 }
 
 struct TomlEntry {
@@ -237,26 +220,26 @@ struct Ctl {
     hal::ParamSetReply r;
     const std::string e = client.param_set(items, r);
     if (!e.empty()) {
-      if (json) std::printf("{\"ok\": false, \"error\": %s}\n", json_str(e).c_str());
+      if (json) print_json({{"ok", false}, {"error", e}});
       err(e);
       return 1;
     }
     if (!r.result.ok()) {
       if (json) {
-        std::printf("{\"ok\": false, \"error\": %s, \"status\": %s}\n", json_str(r.reason).c_str(),
-                    json_str(core::param_status_name(r.result.status)).c_str());
+        print_json({{"ok", false},
+                    {"error", r.reason},
+                    {"status", core::param_status_name(r.result.status)}});
       }
       err("refused, nothing changed: " + r.reason);
       return 1;
     }
     if (json) {
-      std::printf("{\"ok\": true, \"frame\": %" PRIu64 ", \"changed\": {", r.frame);
-      for (std::size_t i = 0; i < items.size(); ++i) {
-        const core::ParamDef* d = core::find_param(items[i].id);
-        std::printf("%s%s: %s", i ? ", " : "", json_str(d->name).c_str(),
-                    json_value(*d, items[i].value.value).c_str());
+      Json changed = Json::object();
+      for (const auto& a : items) {
+        const core::ParamDef* d = core::find_param(a.id);
+        changed[d->name] = json_value(*d, a.value.value);
       }
-      std::printf("}, \"note\": %s}\n", json_str(r.note).c_str());
+      print_json({{"ok", true}, {"frame", r.frame}, {"changed", changed}, {"note", r.note}});
       return 0;
     }
     std::printf("applied at frame %" PRIu64 ":", r.frame);
@@ -271,17 +254,20 @@ struct Ctl {
 
   int param_list() {
     if (json) {
-      std::printf("{\"table_hash\": \"%08x\", \"params\": [", core::param_table_hash());
-      for (std::size_t i = 0; i < core::kParamCount; ++i) {
-        const auto& d = core::kParamTable[i];
-        std::printf(
-            "%s\n  {\"name\": %s, \"value\": %s, \"default\": %s, \"min\": %.17g, \"max\": "
-            "%.17g, \"unit\": %s, \"live\": %s, \"type\": \"%s\"}",
-            i ? "," : "", json_str(d.name).c_str(), json_value(d, value_of(d)).c_str(),
-            json_value(d, d.def).c_str(), d.min, d.max, json_str(d.unit).c_str(),
-            d.live ? "true" : "false", core::param_type_name(d.type));
+      char hash[16];
+      std::snprintf(hash, sizeof hash, "%08x", core::param_table_hash());
+      Json params = Json::array();
+      for (const auto& d : core::kParamTable) {
+        params.push_back({{"name", d.name},
+                          {"value", json_value(d, value_of(d))},
+                          {"default", json_value(d, d.def)},
+                          {"min", d.min},
+                          {"max", d.max},
+                          {"unit", d.unit},
+                          {"live", d.live},
+                          {"type", core::param_type_name(d.type)}});
       }
-      std::printf("\n]}\n");
+      print_json({{"table_hash", hash}, {"params", params}});
       return 0;
     }
     std::printf("%-34s %12s %12s  %-22s %-10s %s\n", "name", "value", "default", "range", "unit",
@@ -305,11 +291,13 @@ struct Ctl {
     }
     const double v = value_of(*d);
     if (json) {
-      std::printf(
-          "{\"name\": %s, \"value\": %s, \"default\": %s, \"min\": %.17g, \"max\": %.17g, "
-          "\"unit\": %s, \"live\": %s}\n",
-          json_str(d->name).c_str(), json_value(*d, v).c_str(), json_value(*d, d->def).c_str(),
-          d->min, d->max, json_str(d->unit).c_str(), d->live ? "true" : "false");
+      print_json({{"name", d->name},
+                  {"value", json_value(*d, v)},
+                  {"default", json_value(*d, d->def)},
+                  {"min", d->min},
+                  {"max", d->max},
+                  {"unit", d->unit},
+                  {"live", d->live}});
     } else {
       std::printf("%s = %s %s\n", d->name, format_value(*d, v).c_str(), d->unit);
     }
@@ -354,8 +342,7 @@ struct Ctl {
       return 1;
     }
     if (json) {
-      std::printf("{\"ok\": true, \"file\": %s, \"params\": %zu}\n", json_str(path).c_str(),
-                  core::kParamCount);
+      print_json({{"ok", true}, {"file", path}, {"params", core::kParamCount}});
     } else {
       std::printf("saved %zu parameters to %s\n", core::kParamCount, path.c_str());
     }
@@ -370,14 +357,14 @@ struct Ctl {
       return 2;
     }
     int differ = 0;
-    if (json) std::printf("{\"file\": %s, \"differences\": [", json_str(path).c_str());
+    Json differences = Json::array();
     for (const auto& t : entries) {
       const double target = value_of(*t.def);
       if (target == t.value.value) continue;
       if (json) {
-        std::printf("%s\n  {\"name\": %s, \"file\": %s, \"target\": %s}", differ ? "," : "",
-                    json_str(t.def->name).c_str(), json_value(*t.def, t.value.value).c_str(),
-                    json_value(*t.def, target).c_str());
+        differences.push_back({{"name", t.def->name},
+                               {"file", json_value(*t.def, t.value.value)},
+                               {"target", json_value(*t.def, target)}});
       } else {
         std::printf("%-34s file %-12s target %s\n", t.def->name,
                     format_value(*t.def, t.value.value).c_str(),
@@ -386,7 +373,7 @@ struct Ctl {
       ++differ;
     }
     if (json) {
-      std::printf("\n], \"identical\": %s}\n", differ ? "false" : "true");
+      print_json({{"file", path}, {"differences", differences}, {"identical", differ == 0}});
     } else if (differ == 0) {
       std::printf("identical: the target has every value in %s\n", path.c_str());
     } else {
@@ -410,7 +397,7 @@ struct Ctl {
     }
     if (changes.empty()) {
       if (json) {
-        std::printf("{\"ok\": true, \"changed\": {}, \"note\": \"nothing to change\"}\n");
+        print_json({{"ok", true}, {"changed", Json::object()}, {"note", "nothing to change"}});
       } else {
         std::printf("nothing to change: the target already has every value in %s\n", path.c_str());
       }
@@ -432,27 +419,35 @@ struct Ctl {
       err(e);
       return 1;
     }
-    if (json) std::printf("{");
-    for (std::size_t i = 0; i < st.size(); ++i) {
-      const auto& s = st[i];
+    if (json) {
+      // Counters as integers, measurements to 3 decimals (not finite: null), text as strings.
+      Json j = Json::object();
+      for (const auto& s : st) {
+        if (s.kind == hal::link::StatusKind::kU64) {
+          j[s.name] = s.u;
+        } else if (s.kind == hal::link::StatusKind::kF64) {
+          j[s.name] = rounded(s.f, 3);
+        } else {
+          j[s.name] = s.text;
+        }
+      }
+      print_json(j);
+      return 0;
+    }
+    for (const auto& s : st) {
       char v[64];
       if (s.kind == hal::link::StatusKind::kU64) {
         std::snprintf(v, sizeof v, "%" PRIu64, s.u);
       } else if (s.kind == hal::link::StatusKind::kF64) {
         std::snprintf(v, sizeof v, "%.3f", s.f);
       }
-      const std::string val = s.kind == hal::link::StatusKind::kText
-                                  ? (json ? json_str(s.text) : s.text)
-                                  : std::string(v);
-      if (json) {
-        std::printf("%s%s: %s", i ? ", " : "", json_str(s.name).c_str(), val.c_str());
-      } else if (s.name == "fault_flags") {
+      const std::string val = s.kind == hal::link::StatusKind::kText ? s.text : std::string(v);
+      if (s.name == "fault_flags") {
         std::printf("%-28s 0x%08" PRIx64 "\n", s.name.c_str(), s.u);
       } else {
         std::printf("%-28s %s\n", s.name.c_str(), val.c_str());
       }
     }
-    if (json) std::printf("}\n");
     return 0;
   }
 
@@ -465,13 +460,12 @@ struct Ctl {
     std::uint64_t frame = 0;
     const std::string e = client.mode_force(mode, frame);
     if (!e.empty()) {
-      if (json) std::printf("{\"ok\": false, \"error\": %s}\n", json_str(e).c_str());
+      if (json) print_json({{"ok", false}, {"error", e}});
       err(e);
       return 1;
     }
     if (json) {
-      std::printf("{\"ok\": true, \"mode\": %s, \"frame\": %" PRIu64 "}\n", json_str(m).c_str(),
-                  frame);
+      print_json({{"ok", true}, {"mode", m}, {"frame", frame}});
     } else {
       std::printf("mode force %s delivered to the controller at frame %" PRIu64 "\n", m.c_str(),
                   frame);
@@ -485,34 +479,18 @@ struct Ctl {
 int cmd_ctl(int argc, char** argv) {
   Ctl c;
   std::vector<std::string> args;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    const bool has_val = i + 1 < argc;
-    if (a == "--link" && has_val) {
-      c.endpoint = argv[++i];
-    } else if (a == "--key" && has_val) {
-      c.key_path = argv[++i];
-    } else if (a == "--timeout" && has_val) {
-      char* end = nullptr;
-      const long ms = std::strtol(argv[++i], &end, 10);
-      if (*end != '\0' || ms < 10 || ms > 60000) {
-        err(std::string("--timeout needs milliseconds (10..60000), got '") + argv[i] + "'");
-        return 2;
-      }
-      c.timeout_ms = static_cast<int>(ms);
-    } else if (a == "--json") {
-      c.json = true;
-    } else if (a == "--help" || a == "-h") {
-      std::printf("%s", kUsage);
-      return 0;
-    } else if (a.size() > 1 && a[0] == '-' && a[1] == '-') {
-      err("unknown or incomplete option '" + a + "'");
-      std::fprintf(stderr, "%s", kUsage);
-      return 2;
-    } else {
-      args.push_back(a);
-    }
-  }
+  CLI::App app{kDescription, "harmoni ctl"};
+  hal::cli::set_defaults(app);
+  app.footer(kCommands);
+  app.add_option("--link", c.endpoint, "the target (default 127.0.0.1:47800)")
+      ->type_name("ADDR:PORT");
+  app.add_option("--key", c.key_path, "the shared key; commands that change anything need it")
+      ->type_name("FILE");
+  app.add_flag("--json", c.json, "print one JSON object");
+  hal::cli::add_ms(app, "--timeout", c.timeout_ms, 10, 60000,
+                   "how long to wait for each answer (default 1000)");
+  app.add_option("command", args, "the command and its arguments (below)")->type_name("COMMAND");
+  if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
   const auto is = [&](std::size_t n, const char* a, const char* b = nullptr) {
     return args.size() >= n && args[0] == a && (b == nullptr || args[1] == b);
   };
@@ -526,7 +504,7 @@ int cmd_ctl(int argc, char** argv) {
     return 0;
   }
   if (args.empty()) {
-    std::fprintf(stderr, "%s", kUsage);
+    err("give a command ('harmoni ctl --help' lists them)");
     return 2;
   }
   // Check the command's shape before touching the network.
@@ -566,14 +544,13 @@ int cmd_ctl(int argc, char** argv) {
     }
   } else if (is(2, "mode", "force")) {
     if (args.size() != 3 || (args[2] != "nav" && args[2] != "manip")) {
-      err("usage: harmoni ctl mode force nav|manip");
+      err("mode force takes nav|manip" + (args.size() == 3 ? ", not '" + args[2] + "'" : ""));
       return 2;
     }
   } else {
     std::string what;
     for (const auto& a : args) what += (what.empty() ? "" : " ") + a;
-    err("unknown command '" + what + "'");
-    std::fprintf(stderr, "%s", kUsage);
+    err("unknown command '" + what + "' ('harmoni ctl --help' lists them)");
     return 2;
   }
   const bool need_params = args[0] == "param" && args[1] != "set";

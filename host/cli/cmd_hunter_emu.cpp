@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "firmware/base/hunter_frames.hpp"
+#include "hal/posix/cli_args.hpp"
 #include "hal/posix/rt_runner.hpp"
 #include "hal/sim/hunter_emulator.hpp"
 #include "hal/socketcan/socketcan_bus.hpp"
@@ -37,48 +38,47 @@ const char* mode_name(std::uint8_t m) {
 }  // namespace
 
 int cmd_hunter_emu(int argc, char** argv) {
-  const char* usage =
-      "usage: harmoni hunter-emu --can IFACE [--seconds N] [--rt] [--fault-layout a|b]\n"
-      "  Runs the Hunter 2.0 emulator on CAN interface IFACE at 1 kHz for N seconds\n"
-      "  (0 or absent: until SIGINT/SIGTERM). --rt asks for SCHED_FIFO and locked memory.\n";
   std::string iface;
   double seconds = 0.0;
   bool rt = false;
   sim::HunterEmulatorConfig cfg;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--can" && i + 1 < argc) {
-      iface = argv[++i];
-    } else if (a == "--seconds" && i + 1 < argc) {
-      char* end = nullptr;
-      seconds = std::strtod(argv[++i], &end);
-      if (end == argv[i] || *end != '\0' || !(seconds >= 0.0) || seconds > 1e7) {
-        std::fprintf(stderr, "harmoni hunter-emu: bad --seconds '%s'\n%s", argv[i], usage);
-        return 2;
-      }
-    } else if (a == "--rt") {
-      rt = true;
-    } else if (a == "--fault-layout" && i + 1 < argc) {
-      const std::string l = argv[++i];
-      if (l == "a") {
-        cfg.fault_layout = base::FaultLayout::kA;
-      } else if (l == "b") {
-        cfg.fault_layout = base::FaultLayout::kB;
-      } else {
-        std::fprintf(stderr, "harmoni hunter-emu: --fault-layout is a or b\n%s", usage);
-        return 2;
-      }
-    } else if (a == "--help") {
-      std::printf("%s", usage);
-      return 0;
-    } else {
-      std::fprintf(stderr, "harmoni hunter-emu: unknown or incomplete argument '%s'\n%s", a.c_str(),
-                   usage);
-      return 2;
-    }
-  }
+  CLI::App app{
+      "harmoni hunter-emu: the Hunter 2.0 emulator on a CAN interface at 1 kHz.\n"
+      "  harmoni hunter-emu --can IFACE [--seconds N] [--rt] [--fault-layout a|b]\n",
+      "harmoni hunter-emu"};
+  hal::cli::set_defaults(app);
+  app.add_option("--can", iface, "the CAN interface (a real or a virtual bus)")->type_name("IFACE");
+  app.add_option_function<std::string>(
+         "--seconds",
+         [&seconds](const std::string& v) {
+           char* end = nullptr;
+           seconds = std::strtod(v.c_str(), &end);
+           if (end == v.c_str() || *end != '\0' || !(seconds >= 0.0) || seconds > 1e7) {
+             throw hal::cli::BadValue(
+                 "--seconds needs seconds (0 <= s <= 1e7; 0: until "
+                 "SIGINT/SIGTERM), got '" +
+                 v + "'");
+           }
+         },
+         "run for N seconds (0 or absent: until SIGINT/SIGTERM)")
+      ->type_name("N");
+  app.add_flag("--rt", rt, "ask for SCHED_FIFO and locked memory");
+  app.add_option_function<std::string>(
+         "--fault-layout",
+         [&cfg](const std::string& l) {
+           if (l == "a") {
+             cfg.fault_layout = base::FaultLayout::kA;
+           } else if (l == "b") {
+             cfg.fault_layout = base::FaultLayout::kB;
+           } else {
+             throw hal::cli::BadValue("--fault-layout is a or b, not '" + l + "'");
+           }
+         },
+         "which of the two fault-word layouts the emulator reports (default b)")
+      ->type_name("a|b");
+  if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
   if (iface.empty()) {
-    std::fprintf(stderr, "harmoni hunter-emu: no --can IFACE given\n%s", usage);
+    std::fprintf(stderr, "harmoni hunter-emu: no --can IFACE given\n");
     return 2;
   }
 

@@ -5,24 +5,25 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "generated/panda_kinematics.hpp"
+#include "hal/posix/cli_args.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/json_out.hpp"
 
 namespace harmoni::cli {
 namespace {
 
 namespace pk = gen::panda;
 
-void kin_usage(std::FILE* f) {
-  std::fprintf(f,
-               "usage: harmoni kin fk  --q q1,...,q7 [--frame flange|tcp|hand|link1..link8] "
-               "[--json]\n"
-               "       harmoni kin jac --q q1,...,q7 [--frame flange|tcp] [--json]\n"
-               "Joint angles in rad. fk prints the frame's position (m) and rotation matrix in\n"
-               "the base frame (panda_link0); jac prints the 6x7 geometric Jacobian in the base\n"
-               "frame (rows vx vy vz wx wy wz). The default frame is the flange (panda_link8).\n");
-}
+constexpr const char* kDescription =
+    "harmoni kin: the generated Panda kinematics.\n"
+    "  harmoni kin fk  --q q1,...,q7 [--frame flange|tcp|hand|link1..link8] [--json]\n"
+    "  harmoni kin jac --q q1,...,q7 [--frame flange|tcp] [--json]\n"
+    "Joint angles in rad. fk prints the frame's position (m) and rotation matrix in the base\n"
+    "frame (panda_link0); jac prints the 6x7 geometric Jacobian in the base frame (rows vx vy\n"
+    "vz wx wy wz). The default frame is the flange (panda_link8).\n";
 
 // Parses "a,b,c,..." into exactly kDof numbers; prints what was wrong otherwise.
 bool parse_q(const char* text, pk::JointVector& q) {
@@ -87,12 +88,13 @@ double tidy(double x) { return std::fabs(x) < 5e-7 ? 0.0 : x; }
 
 void print_fk(const pk::Pose& p, const char* frame, bool json) {
   if (json) {
-    std::printf("{\"frame\": \"%s\", \"position_m\": [%.17g, %.17g, %.17g], \"rotation\": [", frame,
-                p.p(0), p.p(1), p.p(2));
-    for (int r = 0; r < 3; ++r) {
-      std::printf("%s[%.17g, %.17g, %.17g]", r ? ", " : "", p.R(r, 0), p.R(r, 1), p.R(r, 2));
-    }
-    std::printf("]}\n");
+    Json rot = Json::array();
+    for (int r = 0; r < 3; ++r) rot.push_back({p.R(r, 0), p.R(r, 1), p.R(r, 2)});
+    Json j;
+    j["frame"] = frame;
+    j["position_m"] = {p.p(0), p.p(1), p.p(2)};
+    j["rotation"] = rot;
+    print_json(j);
     return;
   }
   std::printf("frame: %s (in panda_link0)\n", frame);
@@ -106,16 +108,17 @@ void print_fk(const pk::Pose& p, const char* frame, bool json) {
 void print_jac(const pk::Jacobian& J, const char* frame, bool json) {
   static const char* const kRows[6] = {"vx", "vy", "vz", "wx", "wy", "wz"};
   if (json) {
-    std::printf(
-        "{\"frame\": \"%s\", \"rows\": [\"vx\", \"vy\", \"vz\", \"wx\", \"wy\", \"wz\"], "
-        "\"jacobian\": [",
-        frame);
+    Json jac = Json::array();
     for (int r = 0; r < 6; ++r) {
-      std::printf("%s[", r ? ", " : "");
-      for (int c = 0; c < pk::kDof; ++c) std::printf("%s%.17g", c ? ", " : "", J(r, c));
-      std::printf("]");
+      Json row = Json::array();
+      for (int c = 0; c < pk::kDof; ++c) row.push_back(J(r, c));
+      jac.push_back(row);
     }
-    std::printf("]}\n");
+    Json j;
+    j["frame"] = frame;
+    j["rows"] = {"vx", "vy", "vz", "wx", "wy", "wz"};
+    j["jacobian"] = jac;
+    print_json(j);
     return;
   }
   std::printf("geometric Jacobian at %s, base frame panda_link0, columns q1..q7\n", frame);
@@ -129,35 +132,35 @@ void print_jac(const pk::Jacobian& J, const char* frame, bool json) {
 }  // namespace
 
 int cmd_kin(int argc, char** argv) {
-  if (argc < 1 || std::strcmp(argv[0], "--help") == 0 || std::strcmp(argv[0], "-h") == 0) {
-    kin_usage(argc < 1 ? stderr : stdout);
-    return argc < 1 ? 2 : 0;
-  }
-  const bool jac = std::strcmp(argv[0], "jac") == 0;
-  if (!jac && std::strcmp(argv[0], "fk") != 0) {
-    std::fprintf(stderr, "harmoni kin: unknown subcommand '%s' (fk or jac)\n", argv[0]);
-    kin_usage(stderr);
+  bool jac = false;
+  std::string q_arg;
+  std::string frame_arg = "flange";
+  bool json = false;
+  CLI::App app{kDescription, "harmoni kin"};
+  hal::cli::set_defaults(app);
+  CLI::Option* what =
+      app.add_option_function<std::string>(
+             "what",
+             [&jac](const std::string& w) {
+               if (w != "fk" && w != "jac") {
+                 throw hal::cli::BadValue("unknown subcommand '" + w + "' (fk or jac)");
+               }
+               jac = w == "jac";
+             },
+             "fk: the pose of a frame; jac: the geometric Jacobian")
+          ->type_name("fk|jac");
+  CLI::Option* q_opt =
+      app.add_option("--q", q_arg, "the seven joint angles (rad)")->type_name("q1,...,q7");
+  app.add_option("--frame", frame_arg, "the frame (default flange)")
+      ->type_name("flange|tcp|hand|link1..link8");
+  app.add_flag("--json", json, "print one JSON object");
+  if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
+  if (what->count() == 0) {
+    std::fprintf(stderr, "harmoni kin: give fk or jac ('harmoni kin --help' describes them)\n");
     return 2;
   }
-  const char* q_text = nullptr;
-  const char* frame = "flange";
-  bool json = false;
-  for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0) {
-      json = true;
-    } else if (std::strcmp(argv[i], "--help") == 0) {
-      kin_usage(stdout);
-      return 0;
-    } else if ((std::strcmp(argv[i], "--q") == 0 || std::strcmp(argv[i], "--frame") == 0) &&
-               i + 1 < argc) {
-      (argv[i][2] == 'q' ? q_text : frame) = argv[i + 1];
-      ++i;
-    } else {
-      std::fprintf(stderr, "harmoni kin: unexpected argument '%s'\n", argv[i]);
-      kin_usage(stderr);
-      return 2;
-    }
-  }
+  const char* q_text = q_opt->count() > 0 ? q_arg.c_str() : nullptr;
+  const char* frame = frame_arg.c_str();
   if (!q_text) {
     std::fprintf(stderr, "harmoni kin: give the joint angles with --q q1,...,q7 (rad)\n");
     return 2;

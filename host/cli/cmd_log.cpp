@@ -35,6 +35,7 @@
 #include "firmware/modes/mode_machine.hpp"
 #include "firmware/nav/nav_types.hpp"
 #include "hal/common/atomic_file.hpp"
+#include "hal/posix/cli_args.hpp"
 #include "hal/posix/host_link_client.hpp"
 #include "host/cli/commands.hpp"
 #include "host/cli/log_decode.hpp"
@@ -43,11 +44,12 @@
 namespace harmoni::cli {
 namespace {
 
-constexpr const char* kUsage =
-    "usage: harmoni log info FILE\n"
-    "       harmoni log csv FILE -o DIR\n"
-    "       harmoni log report FILE -o report.html\n"
-    "       harmoni log download [--link ADDR:PORT] [--timeout MS] -o FILE\n";
+constexpr const char* kDescription =
+    "harmoni log: inspect, convert, plot or download a log.\n"
+    "  harmoni log info FILE\n"
+    "  harmoni log csv FILE -o DIR\n"
+    "  harmoni log report FILE -o report.html\n"
+    "  harmoni log download [--link ADDR:PORT] [--timeout MS] -o FILE\n";
 
 int log_info(const std::string& path) {
   Decoded d;
@@ -283,6 +285,12 @@ int log_download(const std::string& endpoint, int timeout_ms, const std::string&
   return 0;
 }
 
+std::string join(const std::vector<std::string>& words) {
+  std::string s;
+  for (const auto& w : words) s += (s.empty() ? "" : " ") + w;
+  return s;
+}
+
 }  // namespace
 
 int cmd_log(int argc, char** argv) {
@@ -290,29 +298,17 @@ int cmd_log(int argc, char** argv) {
   std::string out;
   std::string endpoint = "127.0.0.1:" + std::to_string(hal::link::kDefaultPort);
   int timeout_ms = 1000;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "-o" && i + 1 < argc) {
-      out = argv[++i];
-    } else if (a == "--link" && i + 1 < argc) {
-      endpoint = argv[++i];
-    } else if (a == "--timeout" && i + 1 < argc) {
-      timeout_ms = std::atoi(argv[++i]);
-      if (timeout_ms < 10 || timeout_ms > 60000) {
-        log_err("--timeout needs milliseconds (10..60000)");
-        return 2;
-      }
-    } else if (a == "--help" || a == "-h") {
-      std::printf("%s", kUsage);
-      return 0;
-    } else if (!a.empty() && a[0] == '-') {
-      log_err("unknown or incomplete option '" + a + "'");
-      std::fprintf(stderr, "%s", kUsage);
-      return 2;
-    } else {
-      pos.push_back(a);
-    }
-  }
+  CLI::App app{kDescription, "harmoni log"};
+  hal::cli::set_defaults(app);
+  app.add_option("-o", out, "the output: a directory (csv) or a file (report, download)")
+      ->type_name("DIR|FILE");
+  app.add_option("--link", endpoint, "download from this target (default 127.0.0.1:47800)")
+      ->type_name("ADDR:PORT");
+  hal::cli::add_ms(app, "--timeout", timeout_ms, 10, 60000,
+                   "how long to wait for each answer (default 1000)");
+  app.add_option("command", pos, "info FILE, csv FILE, report FILE or download")
+      ->type_name("COMMAND");
+  if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
   const std::string sub = pos.empty() ? "" : pos[0];
   if (sub == "info" && pos.size() == 2 && out.empty()) return log_info(pos[1]);
   if ((sub == "csv" || sub == "report") && pos.size() == 2) {
@@ -329,7 +325,9 @@ int cmd_log(int argc, char** argv) {
     }
     return log_download(endpoint, timeout_ms, out);
   }
-  std::fprintf(stderr, "%s", kUsage);
+  log_err(pos.empty() ? std::string("give a command ('harmoni log --help' lists them)")
+                      : "unknown command or wrong arguments '" + join(pos) +
+                            "' ('harmoni log --help' lists them)");
   return 2;
 }
 

@@ -1,36 +1,51 @@
 // harmoni params [--json]: the firmware's parameter table, as compiled into this build.
+#include <cmath>
 #include <cstdio>
-#include <cstring>
 
 #include "firmware/core/params.hpp"
+#include "hal/posix/cli_args.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/json_out.hpp"
 
 namespace harmoni::cli {
 
+namespace {
+
+// An int or bool parameter's numbers as JSON integers (20, not 20.0), a float's as they are.
+Json number(const core::ParamDef& d, double v) {
+  if (d.type != core::ParamType::Float && std::isfinite(v)) return static_cast<long long>(v);
+  return v;
+}
+
+}  // namespace
+
 int cmd_params(int argc, char** argv) {
   bool json = false;
-  for (int i = 0; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--json") == 0) {
-      json = true;
-    } else if (std::strcmp(argv[i], "--help") == 0) {
-      std::printf("usage: harmoni params [--json]\n");
-      return 0;
-    } else {
-      std::fprintf(stderr, "harmoni params: unknown argument '%s'\n", argv[i]);
-      return 2;
-    }
-  }
+  CLI::App app{"harmoni params: the parameter table compiled into this build.", "harmoni params"};
+  hal::cli::set_defaults(app);
+  app.add_flag("--json", json, "print one JSON object (min and max that are infinite: null)");
+  if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
   if (json) {
-    std::printf("{\"table_hash\": \"%08x\", \"params\": [", core::param_table_hash());
-    for (std::size_t i = 0; i < core::kParamCount; ++i) {
-      const auto& d = core::kParamTable[i];
-      std::printf(
-          "%s\n  {\"id\": %u, \"name\": \"%s\", \"type\": \"%s\", \"default\": %.17g, \"min\": "
-          "%.17g, \"max\": %.17g, \"unit\": \"%s\", \"live\": %s, \"description\": \"%s\"}",
-          i ? "," : "", static_cast<unsigned>(d.id), d.name, core::param_type_name(d.type), d.def,
-          d.min, d.max, d.unit, d.live ? "true" : "false", d.description);
+    char hash[16];
+    std::snprintf(hash, sizeof hash, "%08x", core::param_table_hash());
+    Json params = Json::array();
+    for (const auto& d : core::kParamTable) {
+      Json p;
+      p["id"] = static_cast<unsigned>(d.id);
+      p["name"] = d.name;
+      p["type"] = core::param_type_name(d.type);
+      p["default"] = number(d, d.def);
+      p["min"] = number(d, d.min);
+      p["max"] = number(d, d.max);
+      p["unit"] = d.unit;
+      p["live"] = d.live;
+      p["description"] = d.description;
+      params.push_back(p);
     }
-    std::printf("\n]}\n");
+    Json j;
+    j["table_hash"] = hash;
+    j["params"] = params;
+    print_json(j);
     return 0;
   }
   std::printf("%-4s %-30s %-6s %10s %10s %10s %-10s %-4s %s\n", "id", "name", "type", "default",

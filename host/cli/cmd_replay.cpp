@@ -15,8 +15,10 @@
 
 #include "firmware/core/byte_codec.hpp"
 #include "firmware/core/log_reader.hpp"
+#include "hal/posix/cli_args.hpp"
 #include "hal/replay/replay_runner.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/json_out.hpp"
 
 namespace harmoni::cli {
 namespace {
@@ -129,8 +131,7 @@ int compare_logs(const std::string& a_path, const std::string& b_path, bool json
     break;
   }
   if (json) {
-    std::printf("{\"identical\": %s, \"records\": %" PRIu64 ", \"difference\": \"%s\"}\n",
-                verdict.empty() ? "true" : "false", records, verdict.c_str());
+    print_json({{"identical", verdict.empty()}, {"records", records}, {"difference", verdict}});
   } else if (verdict.empty()) {
     std::printf("identical: %" PRIu64 " records match %s\n", records, b_path.c_str());
   } else {
@@ -142,32 +143,25 @@ int compare_logs(const std::string& a_path, const std::string& b_path, bool json
 }  // namespace
 
 int cmd_replay(int argc, char** argv) {
-  const char* usage = "usage: harmoni replay TRACE [--out LOG] [--compare LOG] [--json]\n";
   std::string trace_path;
   std::string log_path;
   std::string compare_path;
   bool json = false;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--out" && i + 1 < argc) {
-      log_path = argv[++i];
-    } else if (a == "--compare" && i + 1 < argc) {
-      compare_path = argv[++i];
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--help") {
-      std::printf("%s", usage);
-      return 0;
-    } else if (!a.empty() && a[0] != '-' && trace_path.empty()) {
-      trace_path = a;
-    } else {
-      std::fprintf(stderr, "harmoni replay: unknown or incomplete argument '%s'\n%s", a.c_str(),
-                   usage);
-      return 2;
-    }
-  }
+  CLI::App app{
+      "harmoni replay: a recorded input trace through the core.\n"
+      "  harmoni replay TRACE [--out LOG] [--compare LOG] [--json]\n"
+      "--compare names the first record that differs (frame, message, field).\n",
+      "harmoni replay"};
+  hal::cli::set_defaults(app);
+  app.add_option("trace", trace_path, "the input trace (harmoni sim --trace, harmoni trace synth)")
+      ->type_name("TRACE");
+  app.add_option("--out", log_path, "write the replay's log here")->type_name("LOG");
+  app.add_option("--compare", compare_path, "compare the replay's log with this one")
+      ->type_name("LOG");
+  app.add_flag("--json", json, "print one JSON object");
+  if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
   if (trace_path.empty()) {
-    std::fprintf(stderr, "harmoni replay: no trace file given\n%s", usage);
+    std::fprintf(stderr, "harmoni replay: no trace file given ('harmoni replay --help')\n");
     return 2;
   }
   hal::Trace trace;
@@ -200,11 +194,11 @@ int cmd_replay(int argc, char** argv) {
     return rc;
   }
   if (json) {
-    std::printf("{\"frames\": %" PRIu64
-                ", \"output_hash\": \"%s\", \"fault_flags\": %u, "
-                "\"notifications\": %" PRIu64 ", \"log_bytes\": %" PRIu64 "}\n",
-                r.frames, hal::hex64(r.output_hash).c_str(), r.fault_flags, r.notifications,
-                r.log_bytes);
+    print_json({{"frames", r.frames},
+                {"output_hash", hal::hex64(r.output_hash)},
+                {"fault_flags", r.fault_flags},
+                {"notifications", r.notifications},
+                {"log_bytes", r.log_bytes}});
   } else {
     std::printf("frames %" PRIu64 "  output_hash %s  faults 0x%08x  notifications %" PRIu64 "\n",
                 r.frames, hal::hex64(r.output_hash).c_str(), r.fault_flags, r.notifications);

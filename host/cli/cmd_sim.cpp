@@ -1,5 +1,4 @@
 // harmoni sim: the paper's task end to end in simulation.
-#include <cerrno>
 #include <cinttypes>
 #include <csignal>
 #include <cstdio>
@@ -7,8 +6,10 @@
 #include <memory>
 #include <string>
 
+#include "hal/posix/cli_args.hpp"
 #include "hal/sim/runner/sim_runner.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/json_out.hpp"
 
 namespace harmoni::cli {
 namespace {
@@ -16,45 +17,43 @@ namespace {
 volatile std::sig_atomic_t g_sim_stop = 0;
 void on_sim_signal(int) { g_sim_stop = 1; }
 
-constexpr const char* kUsage =
-    "usage: harmoni sim [--scenario NAME|FILE] [--condition haptic|no-haptic|distraction]\n"
-    "                   [--seed N] [--log FILE] [--trace FILE] [--base-can IFACE] [--json]\n"
-    "                   [--quiet] [--realtime] [--link ADDR:PORT [--key FILE]] [--params FILE]\n"
-    "                   [--linger SECONDS] [--fast] [--max-time SECONDS]\n"
-    "  --base-can IFACE drives the Hunter (or harmoni hunter-emu --can IFACE) over SocketCAN,\n"
-    "  paced at real time\n"
-    "  --trace FILE records every cycle input, for harmoni replay TRACE --compare LOG\n"
-    "  --max-time S stops the run after S simulated seconds (default: the scenario's limit)\n"
-    "  --realtime paces the loop to the wall clock (1 kHz), as on the target\n"
-    "  --link ADDR:PORT serves the host link as harmoni-fw does (UDP; port 0 picks a free one):\n"
-    "  harmoni ctl and harmoni log download work against the simulator; the run is paced at\n"
-    "  real time unless --fast is given\n"
-    "  --key FILE the link's shared key (commands that change anything need it)\n"
-    "  --params FILE load persisted parameters at the start, save accepted changes\n"
-    "  --linger S after the run, keep answering the link for S seconds (SIGINT/SIGTERM end it)\n"
-    "  harmoni sim [--scenario NAME|FILE] --write-map FILE.yaml: the scenario's map as a ROS\n"
-    "  map_server map (YAML + PGM), then exit\n"
-    "  NAME: paper (built in, the default); FILE: a scenario TOML file\n";
+constexpr const char* kDescription =
+    "harmoni sim: the paper's task in simulation.\n"
+    "  harmoni sim [--scenario NAME|FILE] [--condition haptic|no-haptic|distraction] [--seed N]\n"
+    "              [--log FILE] [--trace FILE] [--base-can IFACE] [--json] [--quiet]\n"
+    "              [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n"
+    "              [--realtime|--fast] [--max-time S]\n"
+    "  harmoni sim [--scenario NAME|FILE] --write-map FILE.yaml\n";
+
+constexpr const char* kFooter =
+    "NAME: paper (built in, the default); FILE: a scenario TOML file.\n"
+    "With --link the run is paced at real time unless --fast is given; harmoni ctl and\n"
+    "harmoni log download work against the simulator.";
 
 void print_summary(const hal::SimSummary& s, const hal::SimOptions& o, bool json) {
   if (json) {
-    std::printf(
-        "{\"completed\": %s, \"nav_time_s\": %.3f, \"manip_time_s\": %.3f, \"dev_mae_x_m\": %.4f, "
-        "\"dev_mae_y_m\": %.4f, \"path_dev_mae_m\": %.4f, \"path_dev_max_m\": %.4f, "
-        "\"plan_dev_mae_m\": %.4f, \"plan_dev_max_m\": %.4f, "
-        "\"collisions\": %" PRIu64
-        ", \"min_obstacle_dist_m\": %.3f, "
-        "\"frames\": %" PRIu64
-        ", \"realtime_factor\": %.2f, \"worst_frame_us\": %.1f, \"late_wakeups\": %" PRIu64
-        ", \"overruns\": %" PRIu64
-        ", "
-        "\"scenario\": \"%s\", \"condition\": \"%s\", \"seed\": %" PRIu64
-        ", \"outcome\": \"%s\"}\n",
-        s.completed ? "true" : "false", s.nav_time_s, s.manip_time_s, s.dev_mae_x_m, s.dev_mae_y_m,
-        s.path_dev_mae_m, s.path_dev_max_m, s.plan_dev_mae_m, s.plan_dev_max_m, s.collisions,
-        s.min_obstacle_dist_m, s.frames, s.realtime_factor, s.worst_frame_us, s.late_wakeups,
-        s.overruns, o.scenario.name.c_str(), hal::condition_name(o.condition), o.seed,
-        s.outcome.c_str());
+    Json j;
+    j["completed"] = s.completed;
+    j["nav_time_s"] = rounded(s.nav_time_s, 3);
+    j["manip_time_s"] = rounded(s.manip_time_s, 3);
+    j["dev_mae_x_m"] = rounded(s.dev_mae_x_m, 4);
+    j["dev_mae_y_m"] = rounded(s.dev_mae_y_m, 4);
+    j["path_dev_mae_m"] = rounded(s.path_dev_mae_m, 4);
+    j["path_dev_max_m"] = rounded(s.path_dev_max_m, 4);
+    j["plan_dev_mae_m"] = rounded(s.plan_dev_mae_m, 4);
+    j["plan_dev_max_m"] = rounded(s.plan_dev_max_m, 4);
+    j["collisions"] = s.collisions;
+    j["min_obstacle_dist_m"] = rounded(s.min_obstacle_dist_m, 3);
+    j["frames"] = s.frames;
+    j["realtime_factor"] = rounded(s.realtime_factor, 2);
+    j["worst_frame_us"] = rounded(s.worst_frame_us, 1);
+    j["late_wakeups"] = s.late_wakeups;
+    j["overruns"] = s.overruns;
+    j["scenario"] = o.scenario.name;
+    j["condition"] = hal::condition_name(o.condition);
+    j["seed"] = o.seed;
+    j["outcome"] = s.outcome;
+    print_json(j);
     return;
   }
   std::printf("scenario %s, condition %s, seed %" PRIu64 "\n", o.scenario.name.c_str(),
@@ -86,97 +85,68 @@ int cmd_sim(int argc, char** argv) {
   opt.scenario = hal::paper_scenario();
   bool json = false;
   bool quiet = false;
-  int realtime = -1;  // -1: real time with --link, else as fast as it goes
   double max_time_s = 0.0;
+  std::string scenario = "paper";
   std::string write_map;
-  for (int i = 0; i < argc; ++i) {
-    const std::string a = argv[i];
-    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
-    if (a == "--help" || a == "-h") {
-      std::printf("%s", kUsage);
-      return 0;
-    } else if (a == "--scenario" && v) {
-      ++i;
-      const std::string name = v;
-      if (name == "paper") {
-        opt.scenario = hal::paper_scenario();
-      } else {
-        const std::string err = hal::load_scenario(name, opt.scenario);
-        if (!err.empty()) {
-          std::fprintf(stderr, "harmoni sim: %s\n", err.c_str());
-          return 2;
-        }
-      }
-    } else if (a == "--condition" && v) {
-      ++i;
-      const std::string c = v;
-      if (c == "haptic") {
-        opt.condition = hal::SimCondition::kHaptic;
-      } else if (c == "no-haptic") {
-        opt.condition = hal::SimCondition::kNoHaptic;
-      } else if (c == "distraction") {
-        opt.condition = hal::SimCondition::kDistraction;
-      } else {
-        std::fprintf(stderr,
-                     "harmoni sim: --condition is haptic, no-haptic or distraction, not '%s'\n", v);
-        return 2;
-      }
-    } else if (a == "--seed" && v) {
-      ++i;
-      char* end = nullptr;
-      errno = 0;
-      opt.seed = std::strtoull(v, &end, 10);
-      if (errno != 0 || *end != '\0' || *v == '-' || *v == '\0') {
-        std::fprintf(stderr, "harmoni sim: --seed needs a whole number, got '%s'\n", v);
-        return 2;
-      }
-    } else if (a == "--log" && v) {
-      opt.log_path = v;
-      ++i;
-    } else if (a == "--trace" && v) {
-      opt.trace_path = v;
-      ++i;
-    } else if (a == "--write-map" && v) {
-      write_map = v;
-      ++i;
-    } else if (a == "--base-can" && v) {
-      opt.base_can = v;
-      ++i;
-    } else if (a == "--link" && v) {
-      opt.link.link = v;
-      ++i;
-    } else if (a == "--key" && v) {
-      opt.link.key_path = v;
-      ++i;
-    } else if (a == "--params" && v) {
-      opt.link.params_path = v;
-      ++i;
-    } else if (a == "--linger" && v) {
-      ++i;
-      if (!hal::parse_duration_s(v, opt.linger_s)) {
-        std::fprintf(stderr, "harmoni sim: --linger needs seconds (0 < s <= 86400), got '%s'\n", v);
-        return 2;
-      }
-    } else if (a == "--max-time" && v) {
-      ++i;
-      if (!hal::parse_run_length_s(v, max_time_s)) {
-        std::fprintf(stderr,
-                     "harmoni sim: --max-time needs seconds (0.001 <= s <= 86400: at least one "
-                     "frame), got '%s'\n",
-                     v);
-        return 2;
-      }
-    } else if (a == "--realtime") {
-      realtime = 1;
-    } else if (a == "--fast") {
-      realtime = 0;
-    } else if (a == "--json") {
-      json = true;
-    } else if (a == "--quiet") {
-      quiet = true;
-    } else {
-      std::fprintf(stderr, "harmoni sim: unknown or incomplete argument '%s'\n%s", a.c_str(),
-                   kUsage);
+  CLI::App app{kDescription, "harmoni sim"};
+  hal::cli::set_defaults(app);
+  app.footer(kFooter);
+  app.add_option("--scenario", scenario, "paper (the default) or a scenario TOML file")
+      ->type_name("NAME|FILE");
+  app.add_option_function<std::string>(
+         "--condition",
+         [&opt](const std::string& c) {
+           if (c == "haptic") {
+             opt.condition = hal::SimCondition::kHaptic;
+           } else if (c == "no-haptic") {
+             opt.condition = hal::SimCondition::kNoHaptic;
+           } else if (c == "distraction") {
+             opt.condition = hal::SimCondition::kDistraction;
+           } else {
+             throw hal::cli::BadValue("--condition is haptic, no-haptic or distraction, not '" + c +
+                                      "'");
+           }
+         },
+         "the operator's condition (default haptic)")
+      ->type_name("haptic|no-haptic|distraction");
+  hal::cli::add_u64(app, "--seed", opt.seed, "the operator model's seed (default 1)");
+  app.add_option("--log", opt.log_path, "write the log here")->type_name("FILE");
+  app.add_option("--trace", opt.trace_path,
+                 "record every cycle input, for harmoni replay TRACE --compare LOG")
+      ->type_name("FILE");
+  app.add_option("--write-map", write_map,
+                 "write the scenario's map as a ROS map_server map (YAML + PGM), then exit")
+      ->type_name("FILE.yaml");
+  app.add_option("--base-can", opt.base_can,
+                 "drive the Hunter (or harmoni hunter-emu --can IFACE) over SocketCAN, paced at "
+                 "real time")
+      ->type_name("IFACE");
+  app.add_option("--link", opt.link.link,
+                 "serve the host link as harmoni-fw does (UDP; port 0 picks a free one)")
+      ->type_name("ADDR:PORT");
+  app.add_option("--key", opt.link.key_path,
+                 "the link's shared key (commands that change anything need it)")
+      ->type_name("FILE");
+  app.add_option("--params", opt.link.params_path,
+                 "load persisted parameters at the start, save accepted changes")
+      ->type_name("FILE");
+  hal::cli::add_duration(app, "--linger", opt.linger_s,
+                         "after the run, keep answering the link for S seconds (SIGINT/SIGTERM "
+                         "end it)");
+  hal::cli::add_run_length(app, "--max-time", max_time_s,
+                           "stop the run after SECONDS simulated seconds (default: the "
+                           "scenario's limit)");
+  CLI::Option* realtime =
+      app.add_flag("--realtime", "pace the loop to the wall clock (1 kHz), as on the target");
+  CLI::Option* fast = app.add_flag("--fast", "as fast as it goes, even with --link");
+  realtime->excludes(fast);
+  app.add_flag("--json", json, "print the summary as one JSON object");
+  app.add_flag("--quiet", quiet, "no progress lines");
+  if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
+  if (scenario != "paper") {
+    const std::string err = hal::load_scenario(scenario, opt.scenario);
+    if (!err.empty()) {
+      std::fprintf(stderr, "harmoni sim: %s\n", err.c_str());
       return 2;
     }
   }
@@ -199,7 +169,8 @@ int cmd_sim(int argc, char** argv) {
     return 2;
   }
   if (max_time_s > 0.0) opt.scenario.time_limit_s = max_time_s;
-  opt.realtime = realtime == 1 || (realtime == -1 && !opt.link.link.empty());
+  // Real time with --link, else as fast as it goes; --realtime and --fast say which.
+  opt.realtime = realtime->count() > 0 || (fast->count() == 0 && !opt.link.link.empty());
   opt.say = hal::print_say("harmoni sim", json ? stderr : stdout);  // --json: stdout is JSON
   g_sim_stop = 0;
   std::signal(SIGINT, on_sim_signal);

@@ -1,64 +1,45 @@
 // harmoni trace synth --frames N [--seed S] -o FILE: a synthetic input trace for the executive.
-#include <cerrno>
 #include <cstdio>
-#include <cstdlib>
-#include <cstring>
 #include <memory>
 #include <string>
 
+#include "hal/posix/cli_args.hpp"
 #include "hal/replay/synthetic_input.hpp"
 #include "hal/replay/trace_file.hpp"
 #include "host/cli/commands.hpp"
 
 namespace harmoni::cli {
-namespace {
-
-bool parse_u64(const char* s, std::uint64_t& out) {
-  if (s == nullptr || *s == '\0' || *s == '-') return false;
-  char* end = nullptr;
-  errno = 0;
-  out = std::strtoull(s, &end, 10);
-  return errno == 0 && *end == '\0';
-}
-
-}  // namespace
-
 int cmd_trace(int argc, char** argv) {
-  const char* usage = "usage: harmoni trace synth --frames N [--seed S] -o FILE\n";
-  if (argc < 1 || std::strcmp(argv[0], "synth") != 0) {
-    std::fprintf(stderr, "%s", usage);
-    return 2;
-  }
   std::uint64_t frames = 0;
   std::uint64_t seed = 1;
   std::string out_path;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    const char* v = i + 1 < argc ? argv[i + 1] : nullptr;
-    if (a == "--frames" && v) {
-      if (!parse_u64(v, frames) || frames == 0 || frames > 10000000) {
-        std::fprintf(stderr, "harmoni trace: --frames needs a count from 1 to 10000000, got '%s'\n",
-                     v);
-        return 2;
-      }
-      ++i;
-    } else if (a == "--seed" && v) {
-      if (!parse_u64(v, seed)) {
-        std::fprintf(stderr, "harmoni trace: --seed needs a whole number, got '%s'\n", v);
-        return 2;
-      }
-      ++i;
-    } else if (a == "-o" && v) {
-      out_path = v;
-      ++i;
-    } else {
-      std::fprintf(stderr, "harmoni trace: unknown or incomplete argument '%s'\n%s", a.c_str(),
-                   usage);
-      return 2;
-    }
+  std::string what;
+  CLI::App app{
+      "harmoni trace: make a synthetic input trace.\n"
+      "  harmoni trace synth --frames N [--seed S] -o FILE\n",
+      "harmoni trace"};
+  hal::cli::set_defaults(app);
+  CLI::Option* synth = app.add_option("what", what, "synth")->type_name("synth");
+  app.add_option_function<std::string>(
+         "--frames",
+         [&frames](const std::string& v) {
+           if (!hal::cli::parse_u64(v, frames) || frames == 0 || frames > 10000000) {
+             throw hal::cli::BadValue("--frames needs a count from 1 to 10000000, got '" + v + "'");
+           }
+         },
+         "how many frames (1..10000000)")
+      ->type_name("N");
+  hal::cli::add_u64(app, "--seed", seed, "the synthetic input's seed (default 1)");
+  app.add_option("-o", out_path, "write the trace here")->type_name("FILE");
+  if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
+  if (synth->count() == 0 || what != "synth") {
+    std::fprintf(stderr, "harmoni trace: %s\n",
+                 what.empty() ? "give synth ('harmoni trace --help')"
+                              : ("unknown subcommand '" + what + "' (synth)").c_str());
+    return 2;
   }
   if (frames == 0 || out_path.empty()) {
-    std::fprintf(stderr, "harmoni trace: --frames and -o are required\n%s", usage);
+    std::fprintf(stderr, "harmoni trace: --frames and -o are required\n");
     return 2;
   }
   hal::SyntheticInput gen(seed);

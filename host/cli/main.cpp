@@ -1,8 +1,12 @@
-// harmoni: the host CLI. Subcommands live in cmd_*.cpp, one file each, and register themselves.
+// harmoni: the host CLI. Subcommands live in cmd_*.cpp, one file each, and register themselves;
+// main picks the command (CLI11) and hands it the rest of the arguments to parse itself.
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
+#include <string>
+#include <vector>
 
+#include "hal/posix/cli_args.hpp"
 #include "host/cli/commands.hpp"
 
 namespace harmoni::cli {
@@ -23,34 +27,52 @@ std::size_t command_count() { return g_count; }
 
 }  // namespace harmoni::cli
 
-namespace {
-
-void usage(std::FILE* f) {
-  std::fprintf(f, "usage: harmoni COMMAND [ARGS...]\n\ncommands:\n");
-  for (std::size_t i = 0; i < harmoni::cli::command_count(); ++i) {
-    const auto& c = harmoni::cli::commands()[i];
-    std::fprintf(f, "  %-10s %s\n", c.name, c.summary);
-  }
-  std::fprintf(f, "\n'harmoni COMMAND --help' describes one command.\n");
-}
-
-}  // namespace
-
 int main(int argc, char** argv) {
+  namespace cli = harmoni::cli;
+  CLI::App app{"harmoni: the HARMONI host CLI.", "harmoni"};
+  harmoni::hal::cli::set_defaults(app);
+  app.require_subcommand(1);
+  app.footer("'harmoni COMMAND --help' describes one command.");
+  for (std::size_t i = 0; i < cli::command_count(); ++i) {
+    // Everything after the command's name is the command's own to parse (cmd_*.cpp).
+    CLI::App* sub = app.add_subcommand(cli::commands()[i].name, cli::commands()[i].summary);
+    sub->prefix_command();
+    sub->set_help_flag();
+  }
   if (argc < 2) {
-    usage(stderr);
+    std::fprintf(stderr, "harmoni: give a command ('harmoni --help' lists them)\n");
     return 2;
   }
-  if (std::strcmp(argv[1], "--help") == 0 || std::strcmp(argv[1], "-h") == 0 ||
-      std::strcmp(argv[1], "help") == 0) {
-    usage(stdout);
+  const auto known = [](const char* name) {
+    for (std::size_t i = 0; i < cli::command_count(); ++i) {
+      if (std::strcmp(cli::commands()[i].name, name) == 0) return true;
+    }
+    return false;
+  };
+  if (std::strcmp(argv[1], "help") == 0) {  // as --help
+    std::fputs(app.help().c_str(), stdout);
     return 0;
   }
-  for (std::size_t i = 0; i < harmoni::cli::command_count(); ++i) {
-    const auto& c = harmoni::cli::commands()[i];
-    if (std::strcmp(argv[1], c.name) == 0) return c.fn(argc - 2, argv + 2);
+  if (argv[1][0] != '-' && !known(argv[1])) {
+    std::fprintf(stderr, "harmoni: unknown command '%s' ('harmoni --help' lists them)\n", argv[1]);
+    return 2;
   }
-  std::fprintf(stderr, "harmoni: unknown command '%s'\n", argv[1]);
-  usage(stderr);
-  return 2;
+  if (argv[1][0] == '-' && std::strcmp(argv[1], "--help") != 0 && std::strcmp(argv[1], "-h") != 0) {
+    std::fprintf(
+        stderr,
+        "harmoni: unknown option '%s': give a command first ('harmoni --help' lists them)\n",
+        argv[1]);
+    return 2;
+  }
+  if (const int rc = harmoni::hal::cli::parse(app, argc - 1, argv + 1); rc >= 0) return rc;
+  const CLI::App* sub = app.get_subcommands().front();
+  std::vector<std::string> rest = sub->remaining();
+  std::vector<char*> args;
+  for (std::string& a : rest) args.push_back(a.data());
+  args.push_back(nullptr);
+  for (std::size_t i = 0; i < cli::command_count(); ++i) {
+    const auto& c = cli::commands()[i];
+    if (sub->get_name() == c.name) return c.fn(static_cast<int>(rest.size()), args.data());
+  }
+  return 2;  // not reached: every subcommand is a registered command
 }

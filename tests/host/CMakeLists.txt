@@ -11,7 +11,9 @@ gtest_discover_tests(harmoni_link_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOU
 
 if(HARMONI_BUILD_HOST)
   add_executable(harmoni_host_e2e_tests host_e2e_test.cpp host_tools_test.cpp e2e_util.cpp)
-  target_link_libraries(harmoni_host_e2e_tests PRIVATE harmoni_test_support)
+  find_package(nlohmann_json CONFIG REQUIRED)
+  target_link_libraries(harmoni_host_e2e_tests PRIVATE harmoni_test_support
+                                                       nlohmann_json::nlohmann_json)
   target_compile_definitions(harmoni_host_e2e_tests PRIVATE
     HARMONI_FW_BIN="$<TARGET_FILE:harmoni-fw>" HARMONI_CLI_BIN="$<TARGET_FILE:harmoni>")
   find_program(HARMONI_CHROMIUM NAMES chromium chromium-browser)

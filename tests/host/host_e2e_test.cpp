@@ -11,6 +11,7 @@
 
 #include <chrono>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 #include <vector>
@@ -81,11 +82,21 @@ std::string kind_name(const ::testing::TestParamInfo<TargetKind>& i) {
 TEST_P(HostLinkE2E, ParamListShowsEveryParameterWithValueDefaultRangeUnitLive) {
   const auto r = ctl("--json param list");
   ASSERT_EQ(r.rc, 0) << r.out;
-  for (const auto& d : core::kParamTable) {
-    EXPECT_NE(r.out.find("\"name\": \"" + std::string(d.name) + "\""), std::string::npos) << d.name;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["params"].size(), core::kParamCount) << r.out;
+  for (std::size_t i = 0; i < core::kParamCount; ++i) {
+    const auto& d = core::kParamTable[i];
+    const auto& p = j["params"][i];
+    EXPECT_EQ(p["name"], d.name);
+    if (d.type == core::ParamType::Bool) {
+      EXPECT_EQ(p["default"], d.def != 0.0) << d.name;
+      EXPECT_TRUE(p["value"].is_boolean()) << d.name;
+    } else {
+      EXPECT_EQ(p["default"].get<double>(), d.def) << d.name;
+      EXPECT_TRUE(p["value"].is_number()) << d.name;
+    }
+    EXPECT_EQ(p["live"], d.live) << d.name;
   }
-  EXPECT_NE(r.out.find("\"default\""), std::string::npos);
-  EXPECT_NE(r.out.find("\"live\""), std::string::npos);
   const auto t = ctl("param list");
   ASSERT_EQ(t.rc, 0) << t.out;
   EXPECT_NE(t.out.find("range"), std::string::npos);
@@ -285,7 +296,7 @@ TEST_P(HostLinkE2E, SaveDiffLoadRoundTrip) {
   EXPECT_NE(r.out.find("applied at frame"), std::string::npos) << r.out;
   r = ctl("--json param diff " + file);
   EXPECT_EQ(r.rc, 0) << r.out;
-  EXPECT_NE(r.out.find("\"identical\": true"), std::string::npos) << r.out;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["identical"], true) << r.out;
   r = ctl("param load " + file);
   EXPECT_NE(r.out.find("nothing to change"), std::string::npos) << r.out;
 }

@@ -75,10 +75,10 @@ set(Q_READY "0,-0.7853981633974483,0,-2.356194490192345,0,1.5707963267948966,0.7
 kin_cli_test(fk_ready_flange 0 ARGS kin fk --q ${Q_READY}
              OUT "position_m: +0\\.306891 +0\\.000000 +0\\.590282")
 kin_cli_test(fk_ready_tcp_json 0 ARGS kin fk --q ${Q_READY} --frame tcp --json
-             OUT "\"frame\": \"panda_hand_tcp\".*\"position_m\": \\[0\\.30689")
+             OUT "\"frame\":\"panda_hand_tcp\".*\"position_m\":\\[0\\.30689")
 kin_cli_test(fk_link4 0 ARGS kin fk --q ${Q_READY} --frame link4 OUT "frame: panda_link4")
 kin_cli_test(jac_ready 0 ARGS kin jac --q ${Q_READY} OUT "vx +0\\.000000 +0\\.257282")
-kin_cli_test(jac_json 0 ARGS kin jac --q ${Q_READY} --frame tcp --json OUT "\"jacobian\": \\[\\[")
+kin_cli_test(jac_json 0 ARGS kin jac --q ${Q_READY} --frame tcp --json OUT "\"jacobian\":\\[\\[")
 kin_cli_test(wrong_count 2 ARGS kin fk --q 0,0,0 ERR "7 joint values.*got 3")
 kin_cli_test(not_a_number 2 ARGS kin fk --q 0,0,0,abc,0,0,0 ERR "'abc'.*not a number")
 kin_cli_test(bad_frame 2 ARGS kin jac --q ${Q_READY} --frame link3 ERR "flange or tcp")

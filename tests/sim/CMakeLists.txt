@@ -15,7 +15,7 @@ gtest_discover_tests(harmoni_sim_job_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIM
                      PROPERTIES TIMEOUT 600)
 add_test(NAME sim_cli_paper_completes COMMAND harmoni sim --quiet --json)
 set_tests_properties(sim_cli_paper_completes PROPERTIES
-  PASS_REGULAR_EXPRESSION "\"completed\": true.*\"worst_frame_us\"" TIMEOUT 600)
+  PASS_REGULAR_EXPRESSION "\"completed\":true.*\"worst_frame_us\"" TIMEOUT 600)
 add_test(NAME sim_cli_rejects_bad_condition COMMAND harmoni sim --condition fast)
 set_tests_properties(sim_cli_rejects_bad_condition PROPERTIES
   PASS_REGULAR_EXPRESSION "--condition is haptic, no-haptic or distraction, not 'fast'")

@@ -33,8 +33,8 @@ TEST(SimOverVcan, SimCompletesTheTaskAgainstTheHunterEmuProcess) {
   const std::string report = test::read_file(sim_out);
   std::printf("%s", report.c_str());
   EXPECT_EQ(rc, 0) << report << "\n" << test::read_file(emu_out);
-  EXPECT_NE(report.find("\"completed\": true"), std::string::npos) << report;
-  EXPECT_NE(report.find("\"collisions\": 0,"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"completed\":true"), std::string::npos) << report;
+  EXPECT_NE(report.find("\"collisions\":0,"), std::string::npos) << report;
 }
 
 }  // namespace
