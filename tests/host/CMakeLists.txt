@@ -10,7 +10,8 @@ target_link_libraries(harmoni_link_tests PRIVATE harmoni_test_support)
 gtest_discover_tests(harmoni_link_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
 if(HARMONI_BUILD_HOST)
-  add_executable(harmoni_host_e2e_tests host_e2e_test.cpp host_tools_test.cpp e2e_util.cpp)
+  add_executable(harmoni_host_e2e_tests host_e2e_test.cpp host_tools_test.cpp cli_args_test.cpp
+                                        e2e_util.cpp)
   find_package(nlohmann_json CONFIG REQUIRED)
   target_link_libraries(harmoni_host_e2e_tests PRIVATE harmoni_test_support
                                                        nlohmann_json::nlohmann_json)
