@@ -25,6 +25,8 @@ PACKAGES=(
   libmujoco-dev                                      # the simulated plant
   libsodium-dev                                      # host-link authentication (crypto_auth)
   libboost-graph-dev                                 # Dijkstra benchmark peer
+  libcli11-dev                                       # argument parsing (harmoni, harmoni-fw)
+  nlohmann-json3-dev                                 # every --json output of harmoni
   user-mode-linux can-utils iproute2 kmod            # a real kernel CAN stack for the CAN tests
   clang-format clang-tidy                            # style and lint checks
   clang libclang-rt-14-dev                           # libFuzzer targets (tests/fuzz)
