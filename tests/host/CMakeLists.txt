@@ -16,8 +16,11 @@ if(HARMONI_BUILD_HOST)
   target_link_libraries(harmoni_host_cli_tests PRIVATE harmoni_test_support)
   gtest_discover_tests(harmoni_host_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
-  add_executable(harmoni_host_e2e_tests host_e2e_test.cpp host_tools_test.cpp e2e_util.cpp)
-  target_link_libraries(harmoni_host_e2e_tests PRIVATE harmoni_test_support)
+  add_executable(harmoni_host_e2e_tests host_e2e_test.cpp host_tools_test.cpp cli_args_test.cpp
+                                        e2e_util.cpp)
+  find_package(nlohmann_json CONFIG REQUIRED)
+  target_link_libraries(harmoni_host_e2e_tests PRIVATE harmoni_test_support
+                                                       nlohmann_json::nlohmann_json)
   target_compile_definitions(harmoni_host_e2e_tests PRIVATE
     HARMONI_FW_BIN="$<TARGET_FILE:harmoni-fw>" HARMONI_CLI_BIN="$<TARGET_FILE:harmoni>")
   find_program(HARMONI_CHROMIUM NAMES chromium chromium-browser)

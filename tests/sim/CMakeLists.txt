@@ -25,7 +25,7 @@ set_tests_properties(sim_cli_rejects_bad_robot_file PROPERTIES PASS_REGULAR_EXPR
   "robot_bad_lidar.toml:[0-9]+: lidar.x_m: expected a number in \\[-1.0, 1.5\\] m, got 'abc'")
 add_test(NAME sim_cli_paper_completes COMMAND harmoni sim --quiet --json)
 set_tests_properties(sim_cli_paper_completes PROPERTIES
-  PASS_REGULAR_EXPRESSION "\"completed\": true.*\"worst_frame_us\"" TIMEOUT 600)
+  PASS_REGULAR_EXPRESSION "\"completed\":true.*\"worst_frame_us\"" TIMEOUT 600)
 add_test(NAME sim_cli_rejects_bad_condition COMMAND harmoni sim --condition fast)
 set_tests_properties(sim_cli_rejects_bad_condition PROPERTIES
   PASS_REGULAR_EXPRESSION "--condition is haptic, no-haptic or distraction, not 'fast'")
