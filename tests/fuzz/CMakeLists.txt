@@ -35,7 +35,7 @@ file(GLOB _fuzz_headers ${_src}/firmware/base/*.hpp ${_src}/firmware/core/*.hpp
   ${_src}/firmware/core/param_list.inc)
 set(_fuzz_bin ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/fuzz_hunter_decode)
 add_custom_command(OUTPUT ${_fuzz_bin}
-  COMMAND ${HARMONI_CLANGXX} -std=c++17 -O1 -g -fno-exceptions -ffp-contract=off
+  COMMAND ${HARMONI_CLANGXX} -std=c++17 -O1 -g -fno-exceptions -fno-rtti -ffp-contract=off
           -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=all
           -I${_src} ${_fuzz_sources} -o ${_fuzz_bin}
   DEPENDS ${_fuzz_sources} ${_fuzz_headers}
