@@ -24,12 +24,6 @@ Vec7 shoulder_wrist(double shoulder, double wrist) {
   return v;
 }
 
-// Rotation about the base z axis between two orientations (the leader's γ, eq. 8).
-double yaw_between(const Eigen::Matrix3d& R, const Eigen::Matrix3d& R_ref) {
-  const Eigen::Matrix3d dR = R * R_ref.transpose();
-  return std::atan2(dR(1, 0), dR(0, 0));
-}
-
 Notification notification_for(Mode m) {
   switch (m) {
     case Mode::Nav:
@@ -198,22 +192,29 @@ void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const Ar
       // eq. 1 with φ = 0: τ_ns + τ_T + J_lraᵀ·F_fmr.
       const double k_yz = params_.get(ParamId::kArmWsKTrans);
       const double k_rp = params_.get(ParamId::kArmWsKRot);
-      // The spring along x drives a leader home after VB_e, and is the haptic stop cue while the
-      // base supervisor holds the base stopped.
+      // Beyond VB_e the leader is driven home along x and about γ (eq. 7, eq. 8); the spring
+      // along x is also the haptic stop cue while the base supervisor holds the base stopped.
       const bool base_stopped = (fault_flags_ & kFaultBaseStopped) != 0;
       const double k_x =
           (nav_cmd_.returning || base_stopped) ? params_.get(ParamId::kArmWsKHome) : 0.0;
+      const double k_gamma = nav_cmd_.returning ? params_.get(ParamId::kArmWsKHomeGamma) : 0.0;
       Vec6 K;
       K << k_x, k_yz, k_yz, k_rp, k_rp, 0.0;
       const double d_t = params_.get(ParamId::kArmWsDTrans);
       const double d_r = params_.get(ParamId::kArmWsDRot);
       Vec6 D;
       D << d_t, d_t, d_t, d_r, d_r, d_r;
-      Vec6 F_fmr = Vec6::Zero();
-      F_fmr[0] = cue_.F_x_N;
-      F_fmr[5] = cue_.M_z_Nm;
-      tau = tau_ns + arm::workspace_torque(lra.J, lra.flange, lra_home_, dq, K, D) +
-            lra.J.transpose() * F_fmr;
+      arm::LeaderTerms terms;
+      terms.tau_ns = tau_ns;
+      // τ_T: the workspace impedance (free about the base z, which is the flange z at home) plus
+      // the return spring about the flange's own z axis, the γ of eq. 8.
+      terms.tau_T =
+          arm::workspace_torque(lra.J, lra.flange, lra_home_, dq, K, D) +
+          lra.J.transpose() * arm::flange_z_moment(lra.flange.R, -k_gamma * gamma_lra_rad_);
+      // eq. 9: F along the LRA base x (x_lra), the moment about the flange's own z (γ_lra).
+      terms.F_fmr = arm::flange_z_moment(lra.flange.R, cue_.M_z_Nm);
+      terms.F_fmr[0] = cue_.F_x_N;
+      tau = arm::leader_torque(lra.J, modes_.phi(), terms);
       break;
     }
     case Mode::Align:
@@ -228,8 +229,10 @@ void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const Ar
       const double kt = params_.get(ParamId::kArmFraReflectTrans);
       const double kr = params_.get(ParamId::kArmFraReflectRot);
       K_fra << kt, kt, kt, kr, kr, kr;
-      const Vec6 F_fra = arm::follower_error_wrench(fra.flange, lra.flange, K_fra);
-      tau = tau_ns + lra.J.transpose() * F_fra;
+      arm::LeaderTerms terms;
+      terms.tau_ns = tau_ns;
+      terms.F_fra = arm::follower_error_wrench(fra.flange, lra.flange, K_fra);
+      tau = arm::leader_torque(lra.J, modes_.phi(), terms);
       break;
     }
     case Mode::Drop:
@@ -288,7 +291,7 @@ void Controller::follower_torque(const CycleInput& in, Vec7& tau) {
 void Controller::update_navigation(const ArmKin& lra, CycleOutput& out) {
   (void)out;
   x_lra_m_ = lra.flange.p_m.x() - lra_home_.p_m.x();
-  gamma_lra_rad_ = yaw_between(lra.flange.R, lra_home_.R);
+  gamma_lra_rad_ = arm::flange_twist_rad(lra.flange.R, lra_home_.R);  // eq. 8
   const bool stale = (fault_flags_ & (kFaultLraStateLost | kFaultFraStateLost)) != 0;
   if (modes_.mode() != Mode::Nav || stale) {
     nav_cmd_ = modes::NavCommand{};

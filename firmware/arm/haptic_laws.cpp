@@ -22,6 +22,23 @@ Vec7 workspace_torque(const Mat67& J, const Pose& x, const Pose& home, const Vec
   return J.transpose() * F;
 }
 
+double flange_twist_rad(const Eigen::Matrix3d& R, const Eigen::Matrix3d& R_home) {
+  const Eigen::Matrix3d dR = R_home.transpose() * R;  // home flange -> flange, in the home frame
+  return std::atan2(dR(1, 0), dR(0, 0));              // eq. 8's γ_lra
+}
+
+Vec6 flange_z_moment(const Eigen::Matrix3d& R, double M_Nm) {
+  Vec6 w = Vec6::Zero();
+  w.tail<3>() = M_Nm * R.col(2);
+  return w;
+}
+
+Vec7 leader_torque(const Mat67& J_lra, double phi, const LeaderTerms& t) {
+  // eq. 1
+  return t.tau_ns + phi * (J_lra.transpose() * t.F_fra) +
+         (1.0 - phi) * (t.tau_T + J_lra.transpose() * t.F_fmr);
+}
+
 Vec6 follower_error_wrench(const Pose& x_fra, const Pose& x_lra, const Vec6& K_fra) {
   return K_fra.cwiseProduct(pose_error(x_fra, x_lra));
 }

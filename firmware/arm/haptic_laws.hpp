@@ -25,6 +25,15 @@ Vec6 pose_error(const Pose& x, const Pose& ref);
 Vec7 workspace_torque(const Mat67& J, const Pose& x, const Pose& home, const Vec7& dq,
                       const Vec6& K, const Vec6& D);
 
+// γ_lra of eq. 8: the flange's rotation from its home orientation about the flange's OWN z axis
+// (the z of R_homeᵀ·R, the rotation seen in the home flange frame), rad. At the home pose the
+// flange z points down, so a twist to the left seen from above is a negative γ.
+double flange_twist_rad(const Eigen::Matrix3d& R, const Eigen::Matrix3d& R_home);
+
+// A moment of M_Nm about the flange's own z axis (the γ axis of eq. 8) as a base-frame wrench
+// (zero force, moment M·z_flange), for J_lraᵀ.
+Vec6 flange_z_moment(const Eigen::Matrix3d& R, double M_Nm);
+
 // F_fra = K_fra·(X_fra − X_lra): the follower's pose error as a wrench on the leader flange;
 // τ = J_lraᵀ·F_fra (eq. 1, φ = 1 term).
 Vec6 follower_error_wrench(const Pose& x_fra, const Pose& x_lra, const Vec6& K_fra);
@@ -43,6 +52,17 @@ Vec7 joint_impedance(const Vec7& q, const Vec7& dq, const Vec7& q_d, const Vec7&
 // pushes the joint back, growing linearly to k·margin at the limit.
 Vec7 joint_limit_repulsion(const Vec7& q, const Vec7& q_min, const Vec7& q_max, double margin_rad,
                            double k_Nm_per_rad);
+
+// The terms of eq. 1, each in the leader's base frame.
+struct LeaderTerms {
+  Vec7 tau_ns = Vec7::Zero();  // eq. 3, null-space damping
+  Vec6 F_fra = Vec6::Zero();   // reflected follower error (manipulation)
+  Vec7 tau_T = Vec7::Zero();   // workspace impedance around home (navigation)
+  Vec6 F_fmr = Vec6::Zero();   // eq. 9, the haptic cue (navigation)
+};
+
+// eq. 1: τ_lra = τ_ns + φ·J_lraᵀ·F_fra + (1−φ)·(τ_T + J_lraᵀ·F_fmr), φ ∈ {0, 1}.
+Vec7 leader_torque(const Mat67& J_lra, double phi, const LeaderTerms& t);
 
 inline Vec7 to_vec7(const std::array<double, 7>& a) { return Vec7(a.data()); }
 inline std::array<double, 7> to_array(const Vec7& v) {

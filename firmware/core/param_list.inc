@@ -198,3 +198,6 @@ HARMONI_PARAM(kHapticLookahead, 433, "haptic.lookahead_steps", Int, 40, 1, 170, 
               "Trajectory step the cue pulls towards (the paper's t+40)")
 HARMONI_PARAM(kNavDwaSpeedBias, 233, "nav.dwa.speed_bias", Float, 0.5, 0.0, 10.0, "", true,
               "Cost of standing still relative to full speed (Fox 1997 velocity term; 0 = ROS)")
+// --- control laws: leader return about γ (eq. 8) ---
+HARMONI_PARAM(kArmWsKHomeGamma, 440, "arm.lra.ws_home_stiffness_gamma", Float, 3.0, 0.0, 30.0, "Nm/rad", true,
+              "Spring about the leader flange's own z axis that drives gamma home after VB_e (eq. 8)")

@@ -11,7 +11,7 @@ using Pose2 = nav::Pose2;
 
 struct HapticCueConfig {
   double k_x_Npm = 40.0;      // along LRA x per metre of along-track error
-  double k_yaw_Nmprad = 2.0;  // about LRA z per radian of heading error
+  double k_yaw_Nmprad = 2.0;  // about the LRA flange z per radian of heading error
   double f_max_N = 10.0;
   double m_max_Nm = 1.5;
   double k_r = -1.0;    // eq. 8's sign: turning the LRA by +γ turns the base by K_r·γ
@@ -21,8 +21,8 @@ struct HapticCueConfig {
 struct HapticCue {
   double along_track_m = 0.0;  // reference error, always computed and logged
   double heading_rad = 0.0;
-  double F_x_N = 0.0;   // force along the LRA flange x
-  double M_z_Nm = 0.0;  // moment about the LRA z
+  double F_x_N = 0.0;   // force along the LRA base x (the x_lra of eq. 7)
+  double M_z_Nm = 0.0;  // moment about the LRA flange's own z axis (the gamma_lra of eq. 8)
 };
 
 double wrap_angle(double a);

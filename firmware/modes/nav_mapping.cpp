@@ -16,17 +16,19 @@ NavCommand NavMapping::update(double x_lra_m, double gamma_lra_rad, bool obstacl
     returning_ = true;  // a broken leader reading stops the base and homes the leader
   }
   const double ax = std::fabs(x_lra_m);
-  // Beyond VB_e the base gets no forward command until the LRA is back inside VB_i.
+  // Beyond VB_e the base gets no command until the LRA is back inside VB_i.
   if (ax > cfg.vb_outer_m) returning_ = true;
   if (returning_ && ax < cfg.vb_inner_m) returning_ = false;
   c.returning = returning_;
 
+  // Inside VB_i neither row commands anything (eq. 7, eq. 8): the dead band is the leader's rest.
+  const bool commanding = !returning_ && ax >= cfg.vb_inner_m;
   const double k_v = obstacle_near ? cfg.k_v_near : cfg.k_v_free;
   const double span = cfg.vb_outer_m - cfg.vb_inner_m;
-  if (!returning_ && ax >= cfg.vb_inner_m && span > 0.0) {
+  if (commanding && span > 0.0) {
     c.v_x_mps = clamp(k_v * x_lra_m / span, cfg.v_max_mps);  // eq. 7
   }
-  if (!returning_) {
+  if (commanding) {
     c.v_gamma_radps = clamp(cfg.k_r * gamma_lra_rad, cfg.v_gamma_max_radps);  // eq. 8
   }
   return c;

@@ -2,13 +2,19 @@
 // Navigation mode's mapping from the leader's displacement to a base command (eq. 7, eq. 8).
 //
 // Frames: x_lra is the LRA flange's displacement from its home pose along the LRA base x axis
-// (m, positive = pushed away from the operator = forward); gamma_lra its rotation about the LRA
-// base z axis (rad, counter-clockwise seen from above). The base command is v_x (m/s, positive =
-// forward) and v_gamma (rad/s, counter-clockwise seen from above), in the Hunter's body frame.
+// (m, positive = pushed away from the operator = forward). gamma_lra is the flange's rotation
+// from home about the flange's OWN z axis (rad, right-handed about that axis), which points down
+// at the home pose: a twist to the left seen from above is a negative gamma_lra, and with
+// K_r = -1 it turns the base left. The base command is v_x (m/s, positive = forward) and v_gamma
+// (rad/s, counter-clockwise seen from above = left), in the Hunter's body frame.
+//
+// Virtual boundaries: inside VB_i nothing is commanded (neither v_x nor v_gamma); beyond VB_e
+// the leader is driven home, in x and about gamma, and commands nothing until it is back inside
+// VB_i.
 namespace harmoni::modes {
 
 struct NavMappingConfig {
-  double vb_inner_m = 0.05;        // VB_i: dead band
+  double vb_inner_m = 0.05;        // VB_i: dead band of x, for v_x and v_gamma alike
   double vb_outer_m = 0.4;         // VB_e: beyond it the LRA no longer commands the base
   double k_v_free = 0.5;           // K_v with no obstacle near
   double k_v_near = 0.2;           // K_v with an obstacle near
@@ -20,7 +26,8 @@ struct NavMappingConfig {
 struct NavCommand {
   double v_x_mps = 0.0;
   double v_gamma_radps = 0.0;
-  bool returning = false;  // LRA went beyond VB_e: it is being driven home, no forward command
+  bool returning =
+      false;  // LRA went beyond VB_e: it is being driven home (x and gamma), no command
 };
 
 class NavMapping {

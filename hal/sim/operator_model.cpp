@@ -32,10 +32,11 @@ OperatorModel::OperatorModel(const Scenario& sc, const OperatorConfig& cfg, std:
       rng_(seed),
       delay_frames_(static_cast<std::size_t>(std::lround(sc.operator_delay_s * 1000.0))) {}
 
-void OperatorModel::navigation_intent(const OperatorView& seen, double& dx_m, double& gamma_rad) {
+void OperatorModel::navigation_intent(const OperatorView& seen, double& dx_m,
+                                      double& twist_left_rad) {
   const auto& path = sc_.operator_path;
   dx_m = 0.0;
-  gamma_rad = 0.0;
+  twist_left_rad = 0.0;
   if (path.size() < 2 || route_done_) return;
   // Pure pursuit on the person's own route: the point a lookahead ahead along it.
   const double px = seen.base_x_m;
@@ -57,11 +58,13 @@ void OperatorModel::navigation_intent(const OperatorView& seen, double& dx_m, do
   double v = cfg_.cruise_mps * std::max(0.3, std::cos(err));
   if (seg_ + 2 >= path.size()) v = std::min(v, 0.6 * to_goal + 0.05);  // slow down to stop
   const double w = cfg_.k_heading * err;
-  // Invert eq. 7 and eq. 8 as the person has learnt them.
+  // Invert eq. 7 and eq. 8 as the person has learnt them: push to go, twist the handle the way
+  // the base should turn (left, counter-clockwise seen from above, to turn left), by the turn
+  // rate over the gain |K_r|. Turning needs the handle out of the dead band, as driving does.
   const double span = cfg_.vb_outer_m - cfg_.vb_inner_m;
   dx_m = v > 0.02 ? cfg_.vb_inner_m + 0.01 + v * span / cfg_.k_v : 0.0;
   dx_m = std::min(dx_m, cfg_.vb_outer_m - 0.03);
-  gamma_rad = std::clamp(w / cfg_.k_r, -0.5, 0.5);
+  twist_left_rad = std::clamp(w / std::fabs(cfg_.k_r), -0.5, 0.5);
 }
 
 Eigen::Matrix<double, 6, 1> OperatorModel::hand_wrench(const OperatorView& v,
@@ -110,11 +113,13 @@ OperatorAction OperatorModel::act(const OperatorView& now) {
       std::normal_distribution<double> n(0.0, 1.0);
       noise_state_ = 0.995 * noise_state_ + 0.1 * sc_.operator_noise * n(rng_);
       dx_m_ = dx * (1.0 + noise_state_);
-      gamma_rad_ = g * (1.0 + noise_state_);
+      twist_left_rad_ = g * (1.0 + noise_state_);
     }
     const Eigen::Vector3d p = now.home_p + Eigen::Vector3d(dx_m_, 0.0, 0.0);
+    // The hand turns the handle about the vertical (the LRA base +z, as the person sees it).
     const Eigen::Matrix3d R =
-        Eigen::AngleAxisd(gamma_rad_, Eigen::Vector3d::UnitZ()).toRotationMatrix() * now.home_R;
+        Eigen::AngleAxisd(twist_left_rad_, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+        now.home_R;
     a.wrench = hand_wrench(now, p, R, 1.0);
     return a;
   }

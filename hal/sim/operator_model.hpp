@@ -67,7 +67,7 @@ class OperatorModel {
   std::uint32_t blanks() const { return blanks_; }
 
  private:
-  void navigation_intent(const OperatorView& seen, double& dx_m, double& gamma_rad);
+  void navigation_intent(const OperatorView& seen, double& dx_m, double& twist_left_rad);
   Eigen::Matrix<double, 6, 1> hand_wrench(const OperatorView& v, const Eigen::Vector3d& p_target,
                                           const Eigen::Matrix3d& R_target, double k_scale) const;
 
@@ -83,7 +83,7 @@ class OperatorModel {
   std::uint32_t blanks_ = 0;
   // The hand's current intent, held through blanks.
   double dx_m_ = 0.0;
-  double gamma_rad_ = 0.0;
+  double twist_left_rad_ = 0.0;  // counter-clockwise seen from above
   int manip_stage_ = 0;
   std::uint32_t stage_frames_ = 0;
   Eigen::Matrix3d manip_R_ = Eigen::Matrix3d::Identity();

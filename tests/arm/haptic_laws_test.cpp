@@ -4,6 +4,11 @@
 
 #include <Eigen/Geometry>
 
+#include "firmware/modes/haptic_cue.hpp"
+#include "firmware/modes/nav_mapping.hpp"
+#include "firmware/modes/poses.hpp"
+#include "generated/panda_kinematics.hpp"
+
 namespace harmoni::arm {
 namespace {
 
@@ -111,6 +116,90 @@ TEST(JointLimitRepulsion, PushesAwayOnlyInsideTheMargin) {
   EXPECT_NEAR(tau[1], -50 * 0.08, 1e-12);
   EXPECT_NEAR(tau[2], -50 * 0.1, 1e-12);
   EXPECT_EQ(tau[3], 0.0);
+}
+
+// The leader's home flange orientation and Jacobian, from the generated kinematics.
+struct Leader {
+  Pose flange;
+  Mat67 J;
+  explicit Leader(const Vec7& q) {
+    gen::panda::Pose p;
+    gen::panda::pose_jacobian_flange(q, p, J);
+    flange.p_m = p.p;
+    flange.R = p.R;
+  }
+};
+
+// eq. 8's γ is about the flange's own z, which points down at home: joint 7 (whose axis is the
+// flange z) turns it by +δ, a turn of the whole arm about the base +z (left, seen from above)
+// by -δ.
+TEST(FlangeTwist, IsTheRotationAboutTheFlangesOwnZ) {
+  const Vec7 home = to_vec7(modes::kLraHome_rad);
+  const Leader h(home);
+  EXPECT_NEAR(h.flange.R.col(2).z(), -1.0, 1e-9) << "the flange z points down at home";
+  Vec7 q = home;
+  q[6] += 0.3;
+  EXPECT_NEAR(flange_twist_rad(Leader(q).flange.R, h.flange.R), 0.3, 1e-9);
+  q = home;
+  q[0] += 0.3;
+  EXPECT_NEAR(flange_twist_rad(Leader(q).flange.R, h.flange.R), -0.3, 1e-9);
+  const Eigen::Matrix3d left = Eigen::AngleAxisd(0.2, Eigen::Vector3d::UnitZ()) * h.flange.R;
+  EXPECT_NEAR(flange_twist_rad(left, h.flange.R), -0.2, 1e-9);
+  EXPECT_EQ(flange_twist_rad(h.flange.R, h.flange.R), 0.0);
+}
+
+TEST(FlangeZMoment, IsAMomentAlongTheFlangeZInTheBaseFrame) {
+  const Leader h(to_vec7(modes::kLraHome_rad));
+  const Vec6 w = flange_z_moment(h.flange.R, 2.0);
+  EXPECT_EQ(w.head<3>().norm(), 0.0);
+  EXPECT_NEAR(w[5], -2.0, 1e-9);  // the flange z is the base -z at home
+  // Joint 7's axis is the flange z: the whole moment lands on it.
+  const Vec7 tau = h.J.transpose() * w;
+  EXPECT_NEAR(tau[6], 2.0, 1e-9);
+}
+
+// eq. 1 term by term, for both values of φ.
+TEST(LeaderTorque, Eq1ComposesTheTermsWithPhi) {
+  const Mat67 J = some_jacobian();
+  LeaderTerms t;
+  for (int i = 0; i < 7; ++i) {
+    t.tau_ns[i] = 0.01 * i;
+    t.tau_T[i] = -0.2 * i + 0.1;
+  }
+  t.F_fra << 1, 2, 3, 0.1, 0.2, 0.3;
+  t.F_fmr << 5, 0, 0, 0, 0, -0.5;
+  const Vec7 nav = leader_torque(J, 0.0, t);
+  const Vec7 manip = leader_torque(J, 1.0, t);
+  const Vec7 nav_expected = t.tau_ns + t.tau_T + J.transpose() * t.F_fmr;
+  const Vec7 manip_expected = t.tau_ns + J.transpose() * t.F_fra;
+  for (int i = 0; i < 7; ++i) {
+    EXPECT_NEAR(nav[i], nav_expected[i], 1e-12);
+    EXPECT_NEAR(manip[i], manip_expected[i], 1e-12);
+  }
+}
+
+// eq. 9 through eq. 1 and back through eq. 8: the cue's moment, applied to the leader, moves it
+// (along the torque, a compliant arm's first response) so that the base turns towards the
+// reference: left for a reference to the left, right for one to the right.
+TEST(LeaderTorque, TheTurnCuePullsTheLeaderTheWayTheBaseShouldTurn) {
+  const Vec7 home = to_vec7(modes::kLraHome_rad);
+  const Leader h(home);
+  for (const double side : {1.0, -1.0}) {
+    modes::Pose2 base;
+    modes::Pose2 target;
+    target.x_m = 0.5;
+    target.y_m = 0.2 * side;
+    target.yaw_rad = 0.3 * side;  // side > 0: the reference lies to the left
+    const modes::HapticCue cue = modes::compute_haptic_cue(base, target, true, {});
+    LeaderTerms t;
+    t.F_fmr = flange_z_moment(h.flange.R, cue.M_z_Nm);
+    const Vec7 tau = leader_torque(h.J, 0.0, t);
+    const Vec7 q = home + 0.05 * tau / tau.norm();
+    const double gamma = flange_twist_rad(Leader(q).flange.R, h.flange.R);
+    modes::NavMapping map;
+    const modes::NavCommand c = map.update(0.2, gamma, false, modes::NavMappingConfig{});
+    EXPECT_GT(side * c.v_gamma_radps, 0.0) << "side " << side << " gamma " << gamma;
+  }
 }
 
 }  // namespace

@@ -24,7 +24,8 @@ TEST(HapticCue, AlongTrackErrorIsInTheBaseFrame) {
 
 TEST(HapticCue, TurnCueHasTheSignOfEq8) {
   HapticCueConfig cfg;
-  // Target heading +0.2 rad (turn left). With K_r = -1 the operator turns the LRA by -0.2.
+  // Target heading +0.2 rad (turn left). With K_r = -1 the LRA must turn by -0.2 about its
+  // flange z (a twist to the left seen from above): the moment about that axis is negative.
   const HapticCue c = compute_haptic_cue({0, 0, 0}, {0, 0, 0.2}, true, cfg);
   EXPECT_NEAR(c.heading_rad, 0.2, 1e-12);
   EXPECT_NEAR(c.M_z_Nm, -0.4, 1e-12);

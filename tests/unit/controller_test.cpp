@@ -31,6 +31,12 @@ struct Rig {
   void step(int n = 1) {
     for (int i = 0; i < n; ++i) ctl->step(in, out);
   }
+  // Pushes the leader's flange 9 cm forward (out of VB_i) without tilting it: shoulder and
+  // elbow by the same angle keep the flange z pointing down.
+  void push_forward() {
+    in.lra.q_rad[1] += 0.3;
+    in.lra.q_rad[3] += 0.3;
+  }
   bool notified(Notification n) const {
     return std::find(out.notifications.begin(), out.notifications.end(), n) !=
            out.notifications.end();
@@ -66,12 +72,64 @@ TEST(Controller, LeaderAtHomeAndStillFeelsNothingInNavigation) {
   EXPECT_EQ(r.out.telemetry.v_x_cmd_mps, 0.0);
 }
 
-TEST(Controller, RotatingTheLeaderAboutZTurnsTheBaseTheOtherWay) {
+// eq. 8: γ_lra is the flange's rotation about its own z axis, which points down at home. Joint 7
+// turns the flange about exactly that axis; joint 1 turns it about the base +z, the other way.
+TEST(Controller, TwistingTheLeaderLeftTurnsTheBaseLeft) {
   Rig r;
-  r.in.lra.q_rad[0] += 0.2;  // joint 1 turns the flange about the base z axis
+  r.push_forward();          // out of the dead band
+  r.in.lra.q_rad[6] -= 0.2;  // a twist to the left seen from above = -0.2 about the flange z
+  r.step();
+  EXPECT_NEAR(r.out.telemetry.gamma_lra_rad, -0.2, 1e-9);
+  EXPECT_NEAR(r.out.telemetry.v_gamma_cmd_radps, 0.2, 1e-9);  // eq. 8, K_r = -1: left
+  r.in.lra.q_rad[6] = modes::kLraHome_rad[6];
+  r.in.lra.q_rad[0] += 0.2;  // the whole arm turned left about the base +z: the same twist
+  r.step();
+  EXPECT_NEAR(r.out.telemetry.gamma_lra_rad, -0.2, 1e-9);
+  EXPECT_NEAR(r.out.telemetry.v_gamma_cmd_radps, 0.2, 1e-9);
+}
+
+TEST(Controller, TwistingTheLeaderRightTurnsTheBaseRight) {
+  Rig r;
+  r.push_forward();
+  r.in.lra.q_rad[6] += 0.2;
   r.step();
   EXPECT_NEAR(r.out.telemetry.gamma_lra_rad, 0.2, 1e-9);
-  EXPECT_NEAR(r.out.telemetry.v_gamma_cmd_radps, -0.2, 1e-9);  // eq. 8, K_r = -1
+  EXPECT_NEAR(r.out.telemetry.v_gamma_cmd_radps, -0.2, 1e-9);
+}
+
+// eq. 7/8: inside VB_i the twist commands nothing.
+TEST(Controller, TwistInsideTheDeadBandCommandsNothing) {
+  Rig r;
+  r.in.lra.q_rad[6] -= 0.2;
+  r.step();
+  EXPECT_NEAR(r.out.telemetry.gamma_lra_rad, -0.2, 1e-9);
+  EXPECT_EQ(r.out.telemetry.v_gamma_cmd_radps, 0.0);
+  EXPECT_EQ(r.out.telemetry.v_x_cmd_mps, 0.0);
+}
+
+// Past VB_e the leader is driven home in x and about its flange z: the torque on joint 7 (whose
+// axis is the flange z) pulls the twist back, and only while returning.
+TEST(Controller, BeyondTheOuterBoundaryTheLeaderIsPulledHomeInXAndGamma) {
+  Rig r;
+  r.push_forward();
+  r.in.lra.q_rad[6] += 0.3;  // γ = +0.3
+  r.step(200);
+  const double tau7_inside = r.out.tau_lra_Nm[6];
+  r.in.lra.q_rad[1] = 0.9;  // stretched out, beyond VB_e
+  r.in.lra.q_rad[3] = -0.9;
+  r.step();
+  ASSERT_GT(r.out.telemetry.x_lra_m, 0.4);
+  r.in.lra.q_rad = modes::kLraHome_rad;  // back between the boundaries: still returning
+  r.push_forward();
+  r.in.lra.q_rad[6] += 0.3;
+  r.step(200);
+  EXPECT_EQ(r.out.telemetry.v_x_cmd_mps, 0.0);
+  EXPECT_EQ(r.out.telemetry.v_gamma_cmd_radps, 0.0);
+  const double k_gamma = r.ctl->params().get(core::ParamId::kArmWsKHomeGamma);
+  ASSERT_GT(k_gamma, 0.0);
+  // Joint 7 turns the flange about its own z: the spring's torque is -k·γ on it.
+  EXPECT_NEAR(r.out.tau_lra_Nm[6] - tau7_inside, -k_gamma * 0.3, 0.05);
+  EXPECT_LT(r.out.tau_lra_Nm[6], tau7_inside - 0.5);
 }
 
 TEST(Controller, PushingTheLeaderForwardDrivesTheBaseForward) {
@@ -155,6 +213,7 @@ TEST(Controller, MaintenanceSwitchIsObeyedAndNotified) {
 
 TEST(Controller, StaleArmStateStopsTheBaseAndRaisesAFault) {
   Rig r;
+  r.push_forward();
   r.in.lra.q_rad[0] += 0.2;
   r.step();
   EXPECT_NE(r.out.telemetry.v_gamma_cmd_radps, 0.0);
@@ -174,7 +233,8 @@ TEST(Controller, ParameterCommitLandsAtTheFrameBoundary) {
   r.in.params.commit_id = 7;
   r.in.params.items.push_back(
       {static_cast<std::uint16_t>(core::ParamId::kNavMapKr), {core::ParamType::Float, -2.0}});
-  r.in.lra.q_rad[0] += 0.1;
+  r.push_forward();
+  r.in.lra.q_rad[6] += 0.1;  // γ = +0.1 about the flange z
   r.step();
   EXPECT_EQ(r.out.param_ack.commit_id, 7u);
   EXPECT_TRUE(r.out.param_ack.result.ok());
