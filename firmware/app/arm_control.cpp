@@ -130,11 +130,13 @@ void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutp
 
   const modes::Transition t = modes_.step(mi, mode_config());
   if (t.happened()) {
-    enter_mode(t.to, in);
-    notify(out, t.reason == modes::TransitionReason::kForcedNav ||
-                        t.reason == modes::TransitionReason::kForcedManip
-                    ? Notification::kModeForced
-                    : notification_for(t.to));
+    const bool forced = t.reason == modes::TransitionReason::kForcedNav ||
+                        t.reason == modes::TransitionReason::kForcedManip;
+    enter_mode(t.to, forced, in);
+    // A forced switch is notified as kModeForced together with the mode it starts in (ALIGN or
+    // RETURN); the mode it ends in (MANIP or NAV) is notified as usual once reached.
+    if (forced) notify(out, Notification::kModeForced);
+    notify(out, notification_for(t.to));
     log_mode_change(log, exec_.frame(), static_cast<std::uint8_t>(t.from),
                     static_cast<std::uint8_t>(t.to), static_cast<std::uint8_t>(t.reason));
   }
@@ -145,13 +147,16 @@ void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutp
   }
 }
 
-void Controller::enter_mode(Mode m, const CycleInput& in) {
+void Controller::enter_mode(Mode m, bool forced, const CycleInput& in) {
   const arm::JointLimits lim =
       arm::panda_limits_scaled(params_.get(ParamId::kArmDropSpeedFraction));
   traj_frame_ = 0;
   switch (m) {
     case Mode::Align:
       lra_traj_.plan(in.lra.q_rad, in.fra.q_rad, lim);  // the leader is driven to q_fra
+      // Forced (perhaps out of a drop): the follower holds where it is until MANIP.
+      if (forced) fra_hold_q_ = in.fra.q_rad;
+      drop_phase_ = DropPhase::kDone;
       break;
     case Mode::Manip:
       break;
@@ -163,7 +168,10 @@ void Controller::enter_mode(Mode m, const CycleInput& in) {
       break;
     case Mode::Return:
       lra_traj_.plan(in.lra.q_rad, modes::kLraHome_rad, lim);
-      fra_hold_q_ = modes::kFraCarry_rad;
+      // After a drop the follower is at its carry pose; a forced switch leaves it where it is
+      // rather than pulling it across at full stiffness.
+      fra_hold_q_ = forced ? in.fra.q_rad : modes::kFraCarry_rad;
+      drop_phase_ = DropPhase::kDone;
       break;
     case Mode::Nav:
       fra_hold_q_ = in.fra.q_rad;

@@ -76,7 +76,7 @@ class Controller {
 
   void update_modes(const CycleInput& in, const ArmKin& fra, CycleOutput& out,
                     core::LogRecordWriter& log);
-  void enter_mode(modes::Mode m, const CycleInput& in);
+  void enter_mode(modes::Mode m, bool forced, const CycleInput& in);
   void leader_torque(const CycleInput& in, const ArmKin& lra, const ArmKin& fra,
                      arm::Vec7& tau) const;
   void follower_torque(const CycleInput& in, arm::Vec7& tau);

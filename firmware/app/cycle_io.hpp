@@ -85,7 +85,7 @@ enum class Notification : std::uint8_t {
   kModeDrop,    // "dropping the object into the bin"
   kModeReturn,  // "returning the leader home"
   kModeNav,     // "navigation"
-  kModeForced,  // maintenance switch
+  kModeForced,  // a maintenance switch started: sent with kModeAlign or kModeReturn
   kGripperClose,
   kGripperOpen,
   kBaseStopped,  // the haptic stop cue: the base supervisor stopped the base

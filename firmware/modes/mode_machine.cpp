@@ -78,11 +78,14 @@ bool ModeMachine::graspable(const ModeInputs& in, const ModeConfig& cfg) const {
 
 Transition ModeMachine::step(const ModeInputs& in, const ModeConfig& cfg) {
   ++frames_in_mode_;
-  if (in.force == ForceRequest::kNav && mode_ != Mode::Nav) {
-    return go(Mode::Nav, TransitionReason::kForcedNav);
+  // A forced switch takes the same way as the automatic one (DESIGN §1): into manipulation
+  // through ALIGN, into navigation through RETURN; a request already on its way (or there) is
+  // ignored, so a request held for several frames starts one switch.
+  if (in.force == ForceRequest::kNav && mode_ != Mode::Nav && mode_ != Mode::Return) {
+    return go(Mode::Return, TransitionReason::kForcedNav);
   }
-  if (in.force == ForceRequest::kManip && mode_ != Mode::Manip) {
-    return go(Mode::Manip, TransitionReason::kForcedManip);
+  if (in.force == ForceRequest::kManip && mode_ != Mode::Manip && mode_ != Mode::Align) {
+    return go(Mode::Align, TransitionReason::kForcedManip);
   }
   switch (mode_) {
     case Mode::Nav:

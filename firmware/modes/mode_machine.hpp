@@ -6,8 +6,11 @@
 //   MANIP --key o--> DROP (LRA locked, FRA to the bin, open, to carry pose) --done--> RETURN
 //   RETURN (LRA driven home) --home and still--> NAV (φ = 0)
 //
-// plus a maintenance force-switch to NAV or MANIP from the host link. Every transition carries
-// its reason; a marker with another id never counts.
+// plus a maintenance force-switch from the host link, which takes the same way as the automatic
+// one: "manip" from NAV, DROP or RETURN goes to ALIGN (then MANIP once aligned), "nav" from
+// ALIGN, MANIP or DROP goes to RETURN (then NAV once the leader is home), so a forced switch
+// never makes the follower jump to the leader nor starts the base. Every transition carries its
+// reason; a marker with another id never counts.
 #include <array>
 #include <cstdint>
 
@@ -22,8 +25,8 @@ enum class TransitionReason : std::uint8_t {
   kDropKey,          // MANIP -> DROP
   kDropDone,         // DROP -> RETURN
   kLeaderHome,       // RETURN -> NAV
-  kForcedNav,        // maintenance switch
-  kForcedManip,
+  kForcedNav,        // maintenance switch: ALIGN, MANIP or DROP -> RETURN
+  kForcedManip,      // maintenance switch: NAV, DROP or RETURN -> ALIGN
 };
 
 const char* mode_name(Mode m);

@@ -104,9 +104,10 @@ std::string map_log() {
   return path;
 }
 
-// The committed trace with the maintenance switch thrown: MANIP from frame 1000, NAV again from
-// frame 3500 (the request held for 20 frames each time), in the room. The trace's own keys
-// press o at 1.45 s, so MANIP goes on to DROP in between.
+// The committed trace with the maintenance switch thrown: towards MANIP at frame 1000, towards
+// NAV again at frame 3500 (the request held for 20 frames each time), in the room. A forced
+// switch goes through ALIGN and RETURN like the automatic one; the trace's synthetic leader
+// never aligns with the follower nor comes home, so the run shows NAV, ALIGN, RETURN.
 std::string forced_mode_log() {
   static const std::string path = room_replay("forced", [](std::size_t f, app::CycleInput& in) {
     if (f >= 1000 && f < 1020) in.force_mode = 2;
@@ -490,35 +491,33 @@ TEST(LogTools, ReportShowsTheModeTimelineWithTheFirmwaresModeNames) {
     row_y.push_back(std::stod(m[1]));
   }
   EXPECT_TRUE(std::is_sorted(row_y.rbegin(), row_y.rend())) << "rows out of mode order";
-  // The spans: NAV, MANIP from the switch at frame 1000, DROP from the o key, NAV again from the
-  // switch at frame 3500.
+  // The spans: NAV, ALIGN from the switch at frame 1000, RETURN from the switch at frame 3500.
   std::vector<std::string> spans;
   const std::regex span("<rect class='span'[^>]*><title>([A-Z]+) ([0-9.]+) s to ([0-9.]+) s");
   for (auto it = std::sregex_iterator(tl.begin(), tl.end(), span); it != std::sregex_iterator();
        ++it) {
     spans.push_back((*it)[1].str() + " " + (*it)[2].str() + " " + (*it)[3].str());
   }
-  ASSERT_EQ(spans.size(), 4u) << tl;
+  ASSERT_EQ(spans.size(), 3u) << tl;
   EXPECT_EQ(spans[0].substr(0, 4), "NAV ");
-  EXPECT_EQ(spans[1].substr(0, 6), "MANIP ");
-  EXPECT_EQ(spans[2].substr(0, 5), "DROP ");
-  EXPECT_EQ(spans[3].substr(0, 4), "NAV ");
+  EXPECT_EQ(spans[1].substr(0, 6), "ALIGN ");
+  EXPECT_EQ(spans[2].substr(0, 7), "RETURN ");
   EXPECT_NEAR(std::stod(spans[1].substr(6)), 1.0, 0.011) << spans[1];
-  EXPECT_NEAR(std::stod(spans[3].substr(4)), 3.5, 0.011) << spans[3];
+  EXPECT_NEAR(std::stod(spans[2].substr(7)), 3.5, 0.011) << spans[2];
   // The time plots mark both changes; the mode changes and events are tables, with names.
   const std::string pose = figure(page, "base-pose");
   std::size_t markers = 0;
   for (std::size_t at = 0; (at = pose.find("<line class='mm'", at)) != std::string::npos; ++at) {
     ++markers;
   }
-  EXPECT_EQ(markers, 3u * 3u) << "three mode-change markers in each of the three panels";
+  EXPECT_EQ(markers, 2u * 3u) << "two mode-change markers in each of the three panels";
   const std::size_t t0 = page.find("<table id='table-mode_change'>");
   ASSERT_NE(t0, std::string::npos);
   const std::string table = page.substr(t0, page.find("</table>", t0) - t0);
-  EXPECT_NE(table.find("<td>NAV &rarr; MANIP</td><td>maintenance switch to manipulation</td>"),
+  EXPECT_NE(table.find("<td>NAV &rarr; ALIGN</td><td>maintenance switch to manipulation</td>"),
             std::string::npos)
       << table;
-  EXPECT_NE(table.find("<td>DROP &rarr; NAV</td><td>maintenance switch to navigation</td>"),
+  EXPECT_NE(table.find("<td>ALIGN &rarr; RETURN</td><td>maintenance switch to navigation</td>"),
             std::string::npos)
       << table;
   EXPECT_NE(page.find("<td>maintenance mode switch (11)</td>"), std::string::npos);
@@ -873,14 +872,15 @@ TEST(LogTools, ReportSummaryAgreesWithTheCsvFiles) {
   const std::string cycle = read_text(dir + "/cycle.csv");
   const auto t = csv_column(cycle, "t_s");
   ASSERT_GT(t.size(), 100u);
-  // The mode changes of the forced run (MANIP, DROP, ..., NAV again), counted like the CSV.
+  // The mode changes of the forced run (ALIGN, RETURN), counted like the CSV.
   const auto changes = csv_column(read_text(dir + "/mode_change.csv"), "frame");
   EXPECT_GE(changes.size(), 2u);
   EXPECT_EQ(summary_row(page, "mode changes"), std::to_string(changes.size()));
   // Every logged second is in one mode: the times add up to the log's span.
   const std::string modes = summary_row(page, "time in each mode");
   EXPECT_NE(modes.find("NAV "), std::string::npos) << modes;
-  EXPECT_NE(modes.find("MANIP "), std::string::npos) << modes;
+  EXPECT_NE(modes.find("ALIGN "), std::string::npos) << modes;
+  EXPECT_NE(modes.find("RETURN "), std::string::npos) << modes;
   EXPECT_NEAR(mode_seconds(modes), std::stod(t.back()) - std::stod(t.front()), 0.03) << modes;
   // The largest speed command and the base's path length, from the CSV.
   double vmax = 0, len = 0;

@@ -129,19 +129,79 @@ TEST(ModeMachine, DropKeyOutsideManipulationIsIgnored) {
   EXPECT_EQ(r.m.mode(), Mode::Nav);
 }
 
-TEST(ModeMachine, MaintenanceSwitchForcesEitherModeAndSaysSo) {
+// The maintenance switch takes the automatic switch's way: to manipulation through ALIGN, to
+// navigation through RETURN, each finished by the usual condition. (It used to jump straight
+// into MANIP or NAV.)
+TEST(ModeMachine, ForcedManipulationGoesThroughAlign) {
   Rig r;
+  r.in.q_fra[0] = 0.5;  // the leader is not where the follower is
   r.in.force = ForceRequest::kManip;
   Transition t = r.step();
   EXPECT_EQ(t.reason, TransitionReason::kForcedManip);
-  EXPECT_EQ(r.m.mode(), Mode::Manip);
-  EXPECT_FALSE(r.step().happened());  // already there
-  r.in.force = ForceRequest::kNav;
+  EXPECT_EQ(t.from, Mode::Nav);
+  EXPECT_EQ(t.to, Mode::Align);
+  EXPECT_STREQ(reason_name(t.reason), "maintenance switch to manipulation");
+  for (int i = 0; i < 50; ++i) EXPECT_FALSE(r.step().happened());  // request held: one switch
+  EXPECT_EQ(r.m.mode(), Mode::Align);
+  r.in.force = ForceRequest::kNone;
+  r.in.q_lra = r.in.q_fra;  // aligned and still
   t = r.step();
+  EXPECT_EQ(t.reason, TransitionReason::kAligned);
+  EXPECT_EQ(r.m.mode(), Mode::Manip);
+  r.in.force = ForceRequest::kManip;
+  EXPECT_FALSE(r.step().happened());  // already there
+}
+
+TEST(ModeMachine, ForcedNavigationGoesThroughReturn) {
+  Rig r;
+  r.to_align();
+  r.step();  // aligned (all joints zero): MANIP
+  ASSERT_EQ(r.m.mode(), Mode::Manip);
+  r.in.q_lra[3] = -1.0;  // away from home
+  r.in.force = ForceRequest::kNav;
+  Transition t = r.step();
   EXPECT_EQ(t.reason, TransitionReason::kForcedNav);
   EXPECT_EQ(t.from, Mode::Manip);
-  EXPECT_EQ(r.m.mode(), Mode::Nav);
+  EXPECT_EQ(t.to, Mode::Return);
   EXPECT_STREQ(reason_name(t.reason), "maintenance switch to navigation");
+  for (int i = 0; i < 50; ++i) EXPECT_FALSE(r.step().happened());
+  EXPECT_EQ(r.m.mode(), Mode::Return);
+  r.in.force = ForceRequest::kNone;
+  r.in.q_lra = r.in.q_lra_home;
+  t = r.step();
+  EXPECT_EQ(t.reason, TransitionReason::kLeaderHome);
+  EXPECT_EQ(r.m.mode(), Mode::Nav);
+  r.in.force = ForceRequest::kNav;
+  EXPECT_FALSE(r.step().happened());  // already there
+}
+
+TEST(ModeMachine, ForcedSwitchFromEveryOtherModeTakesTheSameWay) {
+  Rig r;
+  r.to_align();
+  ASSERT_EQ(r.m.mode(), Mode::Align);
+  r.in.q_fra[0] = 0.5;  // not aligned: ALIGN would not finish by itself
+  r.in.force = ForceRequest::kNav;
+  EXPECT_EQ(r.step().to, Mode::Return);  // ALIGN -> RETURN
+  r.in.q_lra[0] = 0.3;                   // not home
+  r.in.force = ForceRequest::kManip;
+  EXPECT_EQ(r.step().to, Mode::Align);  // RETURN -> ALIGN
+  r.in.force = ForceRequest::kNone;
+  r.in.q_lra = r.in.q_fra;
+  r.step();
+  r.in.key_drop = true;
+  r.step();
+  r.in.key_drop = false;
+  ASSERT_EQ(r.m.mode(), Mode::Drop);
+  r.in.force = ForceRequest::kManip;
+  EXPECT_EQ(r.step().to, Mode::Align);  // DROP -> ALIGN
+  r.in.force = ForceRequest::kNone;
+  r.step();  // aligned: MANIP
+  r.in.key_drop = true;
+  r.step();
+  ASSERT_EQ(r.m.mode(), Mode::Drop);
+  r.in.key_drop = false;
+  r.in.force = ForceRequest::kNav;
+  EXPECT_EQ(r.step().to, Mode::Return);  // DROP -> RETURN
 }
 
 }  // namespace

@@ -200,15 +200,73 @@ TEST(Controller, FullTaskCycleThroughEveryMode) {
   EXPECT_TRUE(r.notified(Notification::kModeNav));
 }
 
-TEST(Controller, MaintenanceSwitchIsObeyedAndNotified) {
+// The maintenance switch takes the automatic switch's way (it used to jump into MANIP, the
+// follower lurching to the leader's joints, or into NAV with the leader wherever it was).
+TEST(Controller, ForcedManipulationAlignsTheLeaderWithTheFollowerFirst) {
   Rig r;
+  r.in.fra.q_rad[0] = 0.3;  // the follower is turned away from the leader
+  r.step(5);
   r.in.force_mode = 2;
   r.step();
-  EXPECT_EQ(r.ctl->mode(), Mode::Manip);
+  EXPECT_EQ(r.ctl->mode(), Mode::Align);
   EXPECT_TRUE(r.notified(Notification::kModeForced));
+  EXPECT_TRUE(r.notified(Notification::kModeAlign));
+  r.step(19);  // the request held for 20 frames: still one switch
+  r.in.force_mode = 0;
+  r.step(300);
+  EXPECT_EQ(r.ctl->mode(), Mode::Align);
+  EXPECT_EQ(r.out.telemetry.phi, 0.0);
+  EXPECT_GT(r.out.tau_lra_Nm[0], 1.0) << "the leader is driven towards the follower";
+  EXPECT_LT(max_abs(r.out.tau_fra_Nm), 1e-9) << "the follower holds where it is";
+  r.in.lra.q_rad = r.in.fra.q_rad;  // the leader arrived
+  r.step();
+  EXPECT_EQ(r.ctl->mode(), Mode::Manip);
+  EXPECT_TRUE(r.notified(Notification::kModeManip));
+  EXPECT_EQ(r.out.telemetry.phi, 1.0);
+}
+
+TEST(Controller, ForcedNavigationReturnsTheLeaderHomeAndNeverStartsTheBase) {
+  Rig r;
+  // The follower (and, once aligned, the leader) where the leader in navigation would drive
+  // the base forward and turn it.
+  r.in.fra.q_rad[0] += 0.2;
+  r.in.fra.q_rad[1] += 0.3;
+  r.in.fra.q_rad[3] += 0.3;
+  r.in.force_mode = 2;
+  r.step();
+  r.in.force_mode = 0;
+  r.in.lra.q_rad = r.in.fra.q_rad;
+  r.step();
+  ASSERT_EQ(r.ctl->mode(), Mode::Manip);
+  r.step(100);
   r.in.force_mode = 1;
   r.step();
+  EXPECT_EQ(r.ctl->mode(), Mode::Return);
+  EXPECT_TRUE(r.notified(Notification::kModeForced));
+  EXPECT_TRUE(r.notified(Notification::kModeReturn));
+  r.in.force_mode = 0;
+  // The leader follows its way home over 2 s; the base is never commanded.
+  const Joints from = r.in.lra.q_rad;
+  for (int f = 0; f <= 2000; ++f) {
+    for (int i = 0; i < 7; ++i) {
+      const double s = f / 2000.0;
+      r.in.lra.q_rad[i] = from[i] + s * (modes::kLraHome_rad[i] - from[i]);
+    }
+    r.step();
+    ASSERT_EQ(r.out.telemetry.v_x_cmd_mps, 0.0) << f;
+    ASSERT_EQ(r.out.telemetry.v_gamma_cmd_radps, 0.0) << f;
+    ASSERT_LT(max_abs(r.out.tau_fra_Nm), 1e-9) << "the follower holds where it is, " << f;
+    if (r.ctl->mode() == Mode::Nav) break;
+  }
+  r.in.lra.q_rad = modes::kLraHome_rad;
+  r.step();
   EXPECT_EQ(r.ctl->mode(), Mode::Nav);
+  for (int f = 0; f < 500; ++f) {
+    r.step();
+    ASSERT_EQ(r.out.telemetry.v_x_cmd_mps, 0.0) << f;
+    ASSERT_EQ(r.out.telemetry.v_gamma_cmd_radps, 0.0) << f;
+    ASSERT_EQ(r.ctl->base_status().command.v_mps, 0.0) << f;
+  }
 }
 
 TEST(Controller, StaleArmStateStopsTheBaseAndRaisesAFault) {
