@@ -54,6 +54,15 @@ modes::ModeConfig Controller::mode_config() const {
   return c;
 }
 
+arm::DropConfig Controller::drop_config() const {
+  arm::DropConfig c;
+  c.q_bin_rad = modes::kFraBin_rad;
+  c.q_carry_rad = modes::kFraCarry_rad;
+  c.limits = arm::panda_limits_scaled(params_.get(ParamId::kArmDropSpeedFraction));
+  c.open_frames = static_cast<std::uint32_t>(params_.get_int(ParamId::kArmDropOpenFrames));
+  return c;
+}
+
 void Controller::run_control(const CycleInput& in, CycleOutput& out, core::LogRecordWriter& log) {
   ArmKin lra;
   ArmKin fra;
@@ -90,8 +99,8 @@ void Controller::run_control(const CycleInput& in, CycleOutput& out, core::LogRe
                    .cwiseProduct(arm::to_vec7(in.fra.dq_radps));
   } else {
     lra_lock_q_ = in.lra.q_rad;
-    leader_torque(in, lra, fra, tau_lra);
-    follower_torque(in, tau_fra);
+    lra_torque(in, lra, fra, tau_lra);
+    fra_torque(in, tau_fra);
     ++traj_frame_;
   }
 
@@ -125,7 +134,7 @@ void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutp
   mi.q_fra = in.fra.q_rad;
   mi.q_lra_home = modes::kLraHome_rad;
   mi.key_drop = (in.keys & kKeyDrop) != 0;
-  mi.drop_done = drop_phase_ == DropPhase::kDone && modes_.mode() == Mode::Drop;
+  mi.drop_done = drop_.done() && modes_.mode() == Mode::Drop;
   mi.force = static_cast<modes::ForceRequest>(in.force_mode <= 2 ? in.force_mode : 0);
 
   const modes::Transition t = modes_.step(mi, mode_config());
@@ -156,22 +165,20 @@ void Controller::enter_mode(Mode m, bool forced, const CycleInput& in) {
       lra_traj_.plan(in.lra.q_rad, in.fra.q_rad, lim);  // the leader is driven to q_fra
       // Forced (perhaps out of a drop): the follower holds where it is until MANIP.
       if (forced) fra_hold_q_ = in.fra.q_rad;
-      drop_phase_ = DropPhase::kDone;
+      drop_.cancel();
       break;
     case Mode::Manip:
       break;
     case Mode::Drop:
       lra_lock_q_ = in.lra.q_rad;
-      fra_traj_.plan(in.fra.q_rad, modes::kFraBin_rad, lim);
-      fra_traj_frame_ = 0;
-      drop_phase_ = DropPhase::kToBin;
+      drop_.start(in.fra.q_rad, drop_config());
       break;
     case Mode::Return:
       lra_traj_.plan(in.lra.q_rad, modes::kLraHome_rad, lim);
       // After a drop the follower is at its carry pose; a forced switch leaves it where it is
       // rather than pulling it across at full stiffness.
       fra_hold_q_ = forced ? in.fra.q_rad : modes::kFraCarry_rad;
-      drop_phase_ = DropPhase::kDone;
+      drop_.cancel();
       break;
     case Mode::Nav:
       fra_hold_q_ = in.fra.q_rad;
@@ -180,8 +187,8 @@ void Controller::enter_mode(Mode m, bool forced, const CycleInput& in) {
   }
 }
 
-void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const ArmKin& fra,
-                               Vec7& tau) const {
+void Controller::lra_torque(const CycleInput& in, const ArmKin& lra, const ArmKin& fra,
+                            Vec7& tau) const {
   const Vec7 q = arm::to_vec7(in.lra.q_rad);
   const Vec7 dq = arm::to_vec7(in.lra.dq_radps);
   const Mode m = modes_.mode();
@@ -254,7 +261,7 @@ void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const Ar
       params_.get(ParamId::kArmLimitMargin), params_.get(ParamId::kArmLimitK));
 }
 
-void Controller::follower_torque(const CycleInput& in, Vec7& tau) {
+void Controller::fra_torque(const CycleInput& in, Vec7& tau) {
   const Vec7 q = arm::to_vec7(in.fra.q_rad);
   const Vec7 dq = arm::to_vec7(in.fra.dq_radps);
   const Vec7 kp =
@@ -266,25 +273,12 @@ void Controller::follower_torque(const CycleInput& in, Vec7& tau) {
       tau = arm::mirror_torque(arm::to_vec7(in.lra.q_rad), q, dq, kp, kd);  // eq. 2
       break;
     case Mode::Drop: {
+      // The autonomous drop: the follower tracks the sequence's trajectory and lets go over the
+      // bin.
       arm::JointVector q_d{};
       arm::JointVector dq_d{};
-      fra_traj_.sample(fra_traj_frame_, q_d, dq_d);
+      if (drop_.step(drop_config(), q_d, dq_d)) gripper_closed_ = false;
       tau = arm::joint_impedance(q, dq, arm::to_vec7(q_d), arm::to_vec7(dq_d), kp, kd);
-      ++fra_traj_frame_;
-      if (drop_phase_ == DropPhase::kToBin && fra_traj_.done(fra_traj_frame_)) {
-        drop_phase_ = DropPhase::kOpen;
-        drop_open_frames_ = 0;
-        gripper_closed_ = false;  // release over the bin
-      } else if (drop_phase_ == DropPhase::kOpen &&
-                 ++drop_open_frames_ >=
-                     static_cast<std::uint32_t>(params_.get_int(ParamId::kArmDropOpenFrames))) {
-        fra_traj_.plan(fra_traj_.target(), modes::kFraCarry_rad,
-                       arm::panda_limits_scaled(params_.get(ParamId::kArmDropSpeedFraction)));
-        fra_traj_frame_ = 0;
-        drop_phase_ = DropPhase::kToCarry;
-      } else if (drop_phase_ == DropPhase::kToCarry && fra_traj_.done(fra_traj_frame_)) {
-        drop_phase_ = DropPhase::kDone;
-      }
       break;
     }
     case Mode::Nav:

@@ -6,6 +6,7 @@
 
 #include "firmware/app/cycle_io.hpp"
 #include "firmware/app/cycle_log.hpp"
+#include "firmware/arm/drop_sequence.hpp"
 #include "firmware/arm/haptic_laws.hpp"
 #include "firmware/arm/joint_trajectory.hpp"
 #include "firmware/arm/torque_shaping.hpp"
@@ -58,7 +59,6 @@ class Controller {
     kTaskLog,
     kTaskCount
   };
-  enum class DropPhase : std::uint8_t { kToBin, kOpen, kToCarry, kDone };
 
   struct ArmKin {
     arm::Pose flange;
@@ -77,11 +77,13 @@ class Controller {
   void update_modes(const CycleInput& in, const ArmKin& fra, CycleOutput& out,
                     core::LogRecordWriter& log);
   void enter_mode(modes::Mode m, bool forced, const CycleInput& in);
-  void leader_torque(const CycleInput& in, const ArmKin& lra, const ArmKin& fra,
-                     arm::Vec7& tau) const;
-  void follower_torque(const CycleInput& in, arm::Vec7& tau);
+  // The leader torque of the mode: eq. 1 (arm::leader_torque) in NAV and MANIP, joint impedance
+  // along a trajectory in ALIGN and RETURN, a lock in DROP.
+  void lra_torque(const CycleInput& in, const ArmKin& lra, const ArmKin& fra, arm::Vec7& tau) const;
+  void fra_torque(const CycleInput& in, arm::Vec7& tau);
   void update_navigation(const ArmKin& lra, CycleOutput& out);
   modes::ModeConfig mode_config() const;
+  arm::DropConfig drop_config() const;
   bool moving(const CycleInput& in) const;
   static void notify(CycleOutput& out, Notification n);
 
@@ -97,11 +99,8 @@ class Controller {
 
   // Mode-specific state, set when a mode is entered.
   arm::JointTrajectory lra_traj_;  // ALIGN: to q_fra; RETURN: to home
-  arm::JointTrajectory fra_traj_;  // DROP: to the bin, then to the carry pose
+  arm::DropSequence drop_;         // DROP: to the bin, open, to the carry pose
   std::uint32_t traj_frame_ = 0;
-  std::uint32_t fra_traj_frame_ = 0;
-  DropPhase drop_phase_ = DropPhase::kDone;
-  std::uint32_t drop_open_frames_ = 0;
   Joints lra_lock_q_{};
   Joints fra_hold_q_{};
   bool fra_hold_set_ = false;

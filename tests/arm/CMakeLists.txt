@@ -1,4 +1,4 @@
-add_executable(harmoni_arm_tests haptic_laws_test.cpp)
+add_executable(harmoni_arm_tests haptic_laws_test.cpp drop_sequence_test.cpp)
 target_link_libraries(harmoni_arm_tests PRIVATE harmoni_test_support)
 gtest_discover_tests(harmoni_arm_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
