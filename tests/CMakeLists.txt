@@ -22,6 +22,7 @@ add_executable(harmoni_unit_tests
   unit/torque_shaping_test.cpp
   unit/controller_test.cpp
   unit/leader_turn_test.cpp
+  unit/operator_model_test.cpp
   unit/map_log_test.cpp
   unit/cycle_codec_test.cpp
   unit/determinism_test.cpp

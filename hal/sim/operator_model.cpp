@@ -24,12 +24,23 @@ Eigen::Vector3d rot_error(const Eigen::Matrix3d& R, const Eigen::Matrix3d& R_ref
   return 0.5 * Eigen::Vector3d(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
 }
 
+// The distraction times come from a stream of their own, derived from the seed, so that the
+// motor noise of one seed is the same with and without distractions.
+// (splitmix64 of the seed with a tag: unrelated to the motor stream for every seed).
+std::uint64_t distraction_seed(std::uint64_t seed) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * 0x64697374ull;  // "dist"
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 }  // namespace
 
 OperatorModel::OperatorModel(const Scenario& sc, const OperatorConfig& cfg, std::uint64_t seed)
     : sc_(sc),
       cfg_(cfg),
-      rng_(seed),
+      motor_rng_(seed),
+      distraction_rng_(distraction_seed(seed)),
       delay_frames_(static_cast<std::size_t>(std::lround(sc.operator_delay_s * 1000.0))) {}
 
 void OperatorModel::navigation_intent(const OperatorView& seen, double& dx_m,
@@ -84,10 +95,16 @@ OperatorAction OperatorModel::act(const OperatorView& now) {
   while (delayed_.size() > delay_frames_ + 1) delayed_.pop_front();
   const OperatorView& seen = delayed_.front();  // what the person has taken in by now
 
+  // Motor noise: slowly varying, multiplicative on the hand's intent (the person is not a
+  // controller). Drawn every frame whatever the person sees, so frame k's noise depends on the
+  // seed alone and the three conditions of one seed share it.
+  std::normal_distribution<double> n(0.0, 1.0);
+  noise_state_ = 0.995 * noise_state_ + 0.1 * sc_.operator_noise * n(motor_rng_);
+
   // Distraction: a blank of 1.5 s now and then; the hand holds its intent.
   if (cfg_.distraction && blank_left_ == 0) {
     std::bernoulli_distribution start(cfg_.distraction_rate_per_s / 1000.0);
-    if (start(rng_)) {
+    if (start(distraction_rng_)) {
       blank_left_ = static_cast<std::uint32_t>(cfg_.blank_s * 1000.0);
       ++blanks_;
     }
@@ -109,9 +126,6 @@ OperatorAction OperatorModel::act(const OperatorView& now) {
       double dx = 0.0;
       double g = 0.0;
       navigation_intent(seen, dx, g);
-      // Slowly varying multiplicative noise: the person is not a controller.
-      std::normal_distribution<double> n(0.0, 1.0);
-      noise_state_ = 0.995 * noise_state_ + 0.1 * sc_.operator_noise * n(rng_);
       dx_m_ = dx * (1.0 + noise_state_);
       twist_left_rad_ = g * (1.0 + noise_state_);
     }

@@ -5,7 +5,9 @@
 // reaction delay and noise: in navigation they follow their own route through the room (one that
 // avoids every obstacle, the unknown ones included); in manipulation they bring the follower's
 // gripper to the object, press `g` when it is between the fingers and `o` once it is held.
-// Distraction blanks their view for 1.5 s at random times: the hand then holds still.
+// Distraction blanks their view for 1.5 s at random times: the hand then holds still. The blanks
+// come from a random stream of their own, so the motor noise of one seed is the same in every
+// condition.
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
@@ -65,6 +67,8 @@ class OperatorModel {
   OperatorAction act(const OperatorView& v);
   bool finished_route() const { return route_done_; }
   std::uint32_t blanks() const { return blanks_; }
+  // The hand's current motor noise (relative, multiplies its intent).
+  double motor_noise() const { return noise_state_; }
 
  private:
   void navigation_intent(const OperatorView& seen, double& dx_m, double& twist_left_rad);
@@ -73,7 +77,8 @@ class OperatorModel {
 
   Scenario sc_;
   OperatorConfig cfg_;
-  std::mt19937_64 rng_;
+  std::mt19937_64 motor_rng_;        // motor noise, one draw every frame
+  std::mt19937_64 distraction_rng_;  // when the blanks start (distraction condition only)
   std::deque<OperatorView> delayed_;
   std::size_t delay_frames_;
   std::size_t seg_ = 0;

@@ -1,0 +1,70 @@
+// The simulated operator (hal/sim/operator_model): the conditions of one seed share the motor
+// noise, and the person twists the leader the way they want the base to turn.
+#include "hal/sim/operator_model.hpp"
+
+#include <gtest/gtest.h>
+
+namespace harmoni::hal {
+namespace {
+
+// At the start of the paper route, in navigation, the leader at home (flange z down).
+OperatorView start_view(const Scenario& sc) {
+  OperatorView v;
+  v.mode = 0;
+  v.base_x_m = sc.start_x_m;
+  v.base_y_m = sc.start_y_m;
+  v.base_yaw_rad = sc.start_yaw_rad;
+  v.home_p = v.lra_p = Eigen::Vector3d(0.307, 0.0, 0.59);
+  Eigen::Matrix3d R;
+  R << 0.7071067811865476, -0.7071067811865476, 0, -0.7071067811865476, -0.7071067811865476, 0, 0,
+      0, -1;  // Franka's ready pose
+  v.home_R = v.lra_R = R;
+  return v;
+}
+
+TEST(OperatorModel, DistractionDrawsFromItsOwnStreamSoTheMotorNoiseIsShared) {
+  const Scenario sc = paper_scenario();
+  OperatorConfig plain;
+  OperatorConfig distracted;
+  distracted.distraction = true;
+  distracted.distraction_rate_per_s = 1.0;  // often, so that many blanks fall in the window
+  OperatorModel a(sc, plain, 1);
+  OperatorModel b(sc, distracted, 1);
+  OperatorModel other_seed(sc, plain, 2);
+  const OperatorView v = start_view(sc);
+  bool differs_from_other_seed = false;
+  for (int f = 0; f < 20000; ++f) {
+    const OperatorAction aa = a.act(v);
+    const OperatorAction ab = b.act(v);
+    other_seed.act(v);
+    ASSERT_EQ(a.motor_noise(), b.motor_noise()) << "frame " << f;
+    EXPECT_FALSE(aa.view_blank);
+    (void)ab;
+    differs_from_other_seed =
+        differs_from_other_seed || a.motor_noise() != other_seed.motor_noise();
+  }
+  EXPECT_GT(b.blanks(), 5u);
+  EXPECT_EQ(a.blanks(), 0u);
+  EXPECT_NE(a.motor_noise(), 0.0);
+  EXPECT_TRUE(differs_from_other_seed);
+}
+
+// To turn left (the route bends left of the base's heading) the person twists the handle
+// counter-clockwise seen from above: the hand's moment about the LRA base +z is positive.
+TEST(OperatorModel, TwistsTheLeaderLeftToTurnLeft) {
+  for (const double side : {1.0, -1.0}) {
+    Scenario sc = paper_scenario();
+    sc.operator_delay_s = 0.0;
+    sc.operator_noise = 0.0;
+    sc.operator_path = {{sc.start_x_m, sc.start_y_m},
+                        {sc.start_x_m + 1.0, sc.start_y_m + side * 1.0},
+                        {sc.start_x_m + 2.0, sc.start_y_m + side * 2.0}};
+    OperatorModel op(sc, OperatorConfig{}, 1);
+    const OperatorAction act = op.act(start_view(sc));
+    EXPECT_GT(act.wrench[0], 0.0) << "pushes forward";
+    EXPECT_GT(side * act.wrench[5], 0.1) << "side " << side;
+  }
+}
+
+}  // namespace
+}  // namespace harmoni::hal
