@@ -96,6 +96,17 @@ TEST(SimMainJob, SameSeedGivesTheSameRun) {
   EXPECT_EQ(a.min_obstacle_dist_m, b.min_obstacle_dist_m);
 }
 
+// The deviation metric compares the base with the reference the cue pulled it to, as long ago
+// as that pose lies ahead: lookahead_steps poses at the trajectory's spacing, in 10 ms samples
+// (it used to assume 10 ms poses and take the step count as the lag).
+TEST(SimDeviation, LagIsTheLookaheadTimesTheTrajectorySpacing) {
+  EXPECT_EQ(deviation_lag_samples(40, 0.01), 40u);  // the defaults: 0.4 s
+  EXPECT_EQ(deviation_lag_samples(40, 0.02), 80u);
+  EXPECT_EQ(deviation_lag_samples(40, 0.005), 20u);
+  EXPECT_EQ(deviation_lag_samples(30, 0.025), 75u);
+  EXPECT_EQ(deviation_lag_samples(1, 0.005), 1u);  // half a sample rounds up
+}
+
 TEST(Scenario, ExampleFileEqualsTheBuiltInPaperScenario) {
   Scenario file;
   ASSERT_EQ(load_scenario(std::string(HARMONI_SOURCE_DIR) + "/hal/sim/scenarios/paper.toml", file),

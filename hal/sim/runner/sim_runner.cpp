@@ -473,7 +473,8 @@ SimSummary run_sim(const SimOptions& opt) {
         base_track.push_back({f / 10, nb.x_m, nb.y_m});
       }
       const std::size_t lag =
-          static_cast<std::size_t>(ctl->params().get_int(core::ParamId::kHapticLookahead));
+          deviation_lag_samples(ctl->params().get_int(core::ParamId::kHapticLookahead),
+                                ctl->params().get(core::ParamId::kNavDwaOutputDt));
       if (ref_history.size() > lag) {
         const auto [valid, ref] = ref_history.front();
         ref_history.pop_front();

@@ -2,6 +2,7 @@
 // `harmoni sim`: the paper's task end to end (DESIGN §4, §6). The same Controller as on the
 // target; only the world behind it is simulated: MuJoCo for both arms, the Hunter emulator on the
 // CAN frames the core sends, a ray-cast lidar, the eye-in-hand camera and the operator model.
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -65,6 +66,14 @@ struct SimSummary {
 };
 
 SimSummary run_sim(const SimOptions& opt);
+
+// The deviation metric's lag, in its 10 ms samples: the cue pulls the base towards the
+// trajectory pose `lookahead_steps` poses ahead, each `output_dt_s` apart (haptic.lookahead_steps
+// and nav.dwa.output_dt), so the base is compared with the reference that much later.
+inline std::size_t deviation_lag_samples(std::int64_t lookahead_steps, double output_dt_s) {
+  const double samples = static_cast<double>(lookahead_steps) * output_dt_s / 0.010;
+  return samples > 0.0 ? static_cast<std::size_t>(samples + 0.5) : 0;
+}
 
 // The scenario's map as the planner gets it: its map_server map, or the walls and the known
 // boxes rasterised. Returns "" or what was wrong.
