@@ -21,7 +21,8 @@ Vec6 pose_error(const Pose& x, const Pose& ref);
 
 // τ_T, navigation mode's workspace impedance around the LRA home pose: τ = Jᵀ(−K·e − D·J·dq),
 // with K and D diagonal. Navigation sets K = diag(k_x_home, k_y, k_z, k_roll, k_pitch, 0): free
-// along x and about γ (k_x_home = 0) except while the leader is being driven home.
+// along x (k_x_home = 0 except while the leader is being driven home) and about the base z; the
+// return about γ is a moment about the flange's own z added beside it (flange_z_moment).
 Vec7 workspace_torque(const Mat67& J, const Pose& x, const Pose& home, const Vec7& dq,
                       const Vec6& K, const Vec6& D);
 

@@ -350,9 +350,11 @@ TEST_P(HostLinkE2E, StatusAndModeForce) {
   EXPECT_EQ(r.rc, 0) << r.out;
   EXPECT_NE(r.out.find("delivered to the controller at frame"), std::string::npos) << r.out;
   if (GetParam() == TargetKind::kSim) {
+    // The forced switch goes through ALIGN: MANIP once the leader has been driven to the
+    // follower's joints and is still (a min-jerk trajectory, up to a few seconds).
     r = ctl("mode force manip");
     ASSERT_EQ(r.rc, 0) << r.out;
-    for (int i = 0; i < 50 && text_of("mode.name") != "MANIP"; ++i) {  // status: every 10 frames
+    for (int i = 0; i < 800 && text_of("mode.name") != "MANIP"; ++i) {  // status: every 10 frames
       usleep(10000);
       ASSERT_EQ(c.status(st), "");
     }
