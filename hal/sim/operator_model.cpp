@@ -148,10 +148,11 @@ OperatorAction OperatorModel::act(const OperatorView& now) {
   Eigen::Vector3d tcp_goal = seen.object + Eigen::Vector3d(0.0, 0.0, 0.10);
   if (manip_stage_ >= 1) tcp_goal = seen.object;
   if (manip_stage_ >= 3) tcp_goal = lift_goal_;
-  // A person reaches smoothly: the goal the hand pulls to moves at a bounded speed.
+  // A person reaches smoothly: the goal the hand pulls to moves at a bounded speed, and not at
+  // all while they cannot see (or the hand would lunge after the blank to catch up).
   const Eigen::Vector3d step = tcp_goal - manip_goal_;
   const double max_step = cfg_.reach_speed_mps * 0.001;
-  manip_goal_ += step.norm() > max_step ? step * (max_step / step.norm()) : step;
+  if (!a.view_blank) manip_goal_ += step.norm() > max_step ? step * (max_step / step.norm()) : step;
   const double err = (now.fra_tcp - tcp_goal).norm();
   switch (manip_stage_) {
     case 0:

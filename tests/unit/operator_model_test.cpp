@@ -66,5 +66,33 @@ TEST(OperatorModel, TwistsTheLeaderLeftToTurnLeft) {
   }
 }
 
+// A distracted person does not reach on blindly: the reach goal waits through the blank, so
+// the hand does not lunge to catch up when they look again.
+TEST(OperatorModel, ReachWaitsThroughABlankAndDoesNotLungeAfterIt) {
+  const Scenario sc = paper_scenario();
+  OperatorConfig cfg;
+  cfg.distraction = true;
+  cfg.distraction_rate_per_s = 2.0;
+  OperatorModel op(sc, cfg, 3);
+  OperatorView v = start_view(sc);
+  v.mode = 2;  // manipulation: bring the follower's TCP to an object 30 cm away
+  v.fra_tcp = Eigen::Vector3d(0.3, 0.0, 0.4);
+  v.object = Eigen::Vector3d(0.6, 0.0, 0.1);
+  double before_blank_N = -1.0;
+  bool was_blank = false;
+  int checked = 0;
+  for (int f = 0; f < 20000 && checked < 3; ++f) {
+    const OperatorAction a = op.act(v);  // the leader held where it is
+    const double force_N = a.wrench.head<3>().norm();
+    if (!a.view_blank && was_blank) {
+      EXPECT_NEAR(force_N, before_blank_N, 0.5) << "frame " << f;
+      ++checked;
+    }
+    if (!a.view_blank) before_blank_N = force_N;
+    was_blank = a.view_blank;
+  }
+  EXPECT_EQ(checked, 3);
+}
+
 }  // namespace
 }  // namespace harmoni::hal
