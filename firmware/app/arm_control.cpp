@@ -24,12 +24,6 @@ Vec7 shoulder_wrist(double shoulder, double wrist) {
   return v;
 }
 
-// Rotation about the base z axis between two orientations (the leader's γ, eq. 8).
-double yaw_between(const Eigen::Matrix3d& R, const Eigen::Matrix3d& R_ref) {
-  const Eigen::Matrix3d dR = R * R_ref.transpose();
-  return std::atan2(dR(1, 0), dR(0, 0));
-}
-
 Notification notification_for(Mode m) {
   switch (m) {
     case Mode::Nav:
@@ -57,6 +51,15 @@ modes::ModeConfig Controller::mode_config() const {
   c.align_tol_rad = params_.get(ParamId::kModesAlignTol);
   c.still_radps = params_.get(ParamId::kModesStill);
   c.home_tol_rad = params_.get(ParamId::kModesAlignTol);
+  return c;
+}
+
+arm::DropConfig Controller::drop_config() const {
+  arm::DropConfig c;
+  c.q_bin_rad = modes::kFraBin_rad;
+  c.q_carry_rad = modes::kFraCarry_rad;
+  c.limits = arm::panda_limits_scaled(params_.get(ParamId::kArmDropSpeedFraction));
+  c.open_frames = static_cast<std::uint32_t>(params_.get_int(ParamId::kArmDropOpenFrames));
   return c;
 }
 
@@ -96,8 +99,8 @@ void Controller::run_control(const CycleInput& in, CycleOutput& out, core::LogRe
                    .cwiseProduct(arm::to_vec7(in.fra.dq_radps));
   } else {
     lra_lock_q_ = in.lra.q_rad;
-    leader_torque(in, lra, fra, tau_lra);
-    follower_torque(in, tau_fra);
+    lra_torque(in, lra, fra, tau_lra);
+    fra_torque(in, tau_fra);
     ++traj_frame_;
   }
 
@@ -132,16 +135,18 @@ void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutp
   mi.q_fra = in.fra.q_rad;
   mi.q_lra_home = modes::kLraHome_rad;
   mi.key_drop = (in.keys & kKeyDrop) != 0;
-  mi.drop_done = drop_phase_ == DropPhase::kDone && modes_.mode() == Mode::Drop;
+  mi.drop_done = drop_.done() && modes_.mode() == Mode::Drop;
   mi.force = static_cast<modes::ForceRequest>(in.force_mode <= 2 ? in.force_mode : 0);
 
   const modes::Transition t = modes_.step(mi, mode_config());
   if (t.happened()) {
-    enter_mode(t.to, in);
-    notify(out, t.reason == modes::TransitionReason::kForcedNav ||
-                        t.reason == modes::TransitionReason::kForcedManip
-                    ? Notification::kModeForced
-                    : notification_for(t.to));
+    const bool forced = t.reason == modes::TransitionReason::kForcedNav ||
+                        t.reason == modes::TransitionReason::kForcedManip;
+    enter_mode(t.to, forced, in);
+    // A forced switch is notified as kModeForced together with the mode it starts in (ALIGN or
+    // RETURN); the mode it ends in (MANIP or NAV) is notified as usual once reached.
+    if (forced) notify(out, Notification::kModeForced);
+    notify(out, notification_for(t.to));
     log_mode_change(log, exec_.frame(), static_cast<std::uint8_t>(t.from),
                     static_cast<std::uint8_t>(t.to), static_cast<std::uint8_t>(t.reason));
   }
@@ -152,25 +157,29 @@ void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutp
   }
 }
 
-void Controller::enter_mode(Mode m, const CycleInput& in) {
+void Controller::enter_mode(Mode m, bool forced, const CycleInput& in) {
   const arm::JointLimits lim =
       arm::panda_limits_scaled(params_.get(ParamId::kArmDropSpeedFraction));
   traj_frame_ = 0;
   switch (m) {
     case Mode::Align:
       lra_traj_.plan(in.lra.q_rad, in.fra.q_rad, lim);  // the leader is driven to q_fra
+      // Forced (perhaps out of a drop): the follower holds where it is until MANIP.
+      if (forced) fra_hold_q_ = in.fra.q_rad;
+      drop_.cancel();
       break;
     case Mode::Manip:
       break;
     case Mode::Drop:
       lra_lock_q_ = in.lra.q_rad;
-      fra_traj_.plan(in.fra.q_rad, modes::kFraBin_rad, lim);
-      fra_traj_frame_ = 0;
-      drop_phase_ = DropPhase::kToBin;
+      drop_.start(in.fra.q_rad, drop_config());
       break;
     case Mode::Return:
       lra_traj_.plan(in.lra.q_rad, modes::kLraHome_rad, lim);
-      fra_hold_q_ = modes::kFraCarry_rad;
+      // After a drop the follower is at its carry pose; a forced switch leaves it where it is
+      // rather than pulling it across at full stiffness.
+      fra_hold_q_ = forced ? in.fra.q_rad : modes::kFraCarry_rad;
+      drop_.cancel();
       break;
     case Mode::Nav:
       fra_hold_q_ = in.fra.q_rad;
@@ -179,8 +188,8 @@ void Controller::enter_mode(Mode m, const CycleInput& in) {
   }
 }
 
-void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const ArmKin& fra,
-                               Vec7& tau) const {
+void Controller::lra_torque(const CycleInput& in, const ArmKin& lra, const ArmKin& fra,
+                            Vec7& tau) const {
   const Vec7 q = arm::to_vec7(in.lra.q_rad);
   const Vec7 dq = arm::to_vec7(in.lra.dq_radps);
   const Mode m = modes_.mode();
@@ -199,22 +208,29 @@ void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const Ar
       // eq. 1 with φ = 0: τ_ns + τ_T + J_lraᵀ·F_fmr.
       const double k_yz = params_.get(ParamId::kArmWsKTrans);
       const double k_rp = params_.get(ParamId::kArmWsKRot);
-      // The spring along x drives a leader home after VB_e, and is the haptic stop cue while the
-      // base supervisor holds the base stopped.
+      // Beyond VB_e the leader is driven home along x and about γ (eq. 7, eq. 8); the spring
+      // along x is also the haptic stop cue while the base supervisor holds the base stopped.
       const bool base_stopped = (fault_flags_ & kFaultBaseStopped) != 0;
       const double k_x =
           (nav_cmd_.returning || base_stopped) ? params_.get(ParamId::kArmWsKHome) : 0.0;
+      const double k_gamma = nav_cmd_.returning ? params_.get(ParamId::kArmWsKHomeGamma) : 0.0;
       Vec6 K;
       K << k_x, k_yz, k_yz, k_rp, k_rp, 0.0;
       const double d_t = params_.get(ParamId::kArmWsDTrans);
       const double d_r = params_.get(ParamId::kArmWsDRot);
       Vec6 D;
       D << d_t, d_t, d_t, d_r, d_r, d_r;
-      Vec6 F_fmr = Vec6::Zero();
-      F_fmr[0] = cue_.F_x_N;
-      F_fmr[5] = cue_.M_z_Nm;
-      tau = tau_ns + arm::workspace_torque(lra.J, lra.flange, lra_home_, dq, K, D) +
-            lra.J.transpose() * F_fmr;
+      arm::LeaderTerms terms;
+      terms.tau_ns = tau_ns;
+      // τ_T: the workspace impedance (free about the base z, which is the flange z at home) plus
+      // the return spring about the flange's own z axis, the γ of eq. 8.
+      terms.tau_T =
+          arm::workspace_torque(lra.J, lra.flange, lra_home_, dq, K, D) +
+          lra.J.transpose() * arm::flange_z_moment(lra.flange.R, -k_gamma * gamma_lra_rad_);
+      // eq. 9: F along the LRA base x (x_lra), the moment about the flange's own z (γ_lra).
+      terms.F_fmr = arm::flange_z_moment(lra.flange.R, cue_.M_z_Nm);
+      terms.F_fmr[0] = cue_.F_x_N;
+      tau = arm::leader_torque(lra.J, modes_.phi(), terms);
       break;
     }
     case Mode::Align:
@@ -229,8 +245,10 @@ void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const Ar
       const double kt = params_.get(ParamId::kArmFraReflectTrans);
       const double kr = params_.get(ParamId::kArmFraReflectRot);
       K_fra << kt, kt, kt, kr, kr, kr;
-      const Vec6 F_fra = arm::follower_error_wrench(fra.flange, lra.flange, K_fra);
-      tau = tau_ns + lra.J.transpose() * F_fra;
+      arm::LeaderTerms terms;
+      terms.tau_ns = tau_ns;
+      terms.F_fra = arm::follower_error_wrench(fra.flange, lra.flange, K_fra);
+      tau = arm::leader_torque(lra.J, modes_.phi(), terms);
       break;
     }
     case Mode::Drop:
@@ -244,7 +262,7 @@ void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const Ar
       params_.get(ParamId::kArmLimitMargin), params_.get(ParamId::kArmLimitK));
 }
 
-void Controller::follower_torque(const CycleInput& in, Vec7& tau) {
+void Controller::fra_torque(const CycleInput& in, Vec7& tau) {
   const Vec7 q = arm::to_vec7(in.fra.q_rad);
   const Vec7 dq = arm::to_vec7(in.fra.dq_radps);
   const Vec7 kp =
@@ -256,25 +274,12 @@ void Controller::follower_torque(const CycleInput& in, Vec7& tau) {
       tau = arm::mirror_torque(arm::to_vec7(in.lra.q_rad), q, dq, kp, kd);  // eq. 2
       break;
     case Mode::Drop: {
+      // The autonomous drop: the follower tracks the sequence's trajectory and lets go over the
+      // bin.
       arm::JointVector q_d{};
       arm::JointVector dq_d{};
-      fra_traj_.sample(fra_traj_frame_, q_d, dq_d);
+      if (drop_.step(drop_config(), q_d, dq_d)) gripper_closed_ = false;
       tau = arm::joint_impedance(q, dq, arm::to_vec7(q_d), arm::to_vec7(dq_d), kp, kd);
-      ++fra_traj_frame_;
-      if (drop_phase_ == DropPhase::kToBin && fra_traj_.done(fra_traj_frame_)) {
-        drop_phase_ = DropPhase::kOpen;
-        drop_open_frames_ = 0;
-        gripper_closed_ = false;  // release over the bin
-      } else if (drop_phase_ == DropPhase::kOpen &&
-                 ++drop_open_frames_ >=
-                     static_cast<std::uint32_t>(params_.get_int(ParamId::kArmDropOpenFrames))) {
-        fra_traj_.plan(fra_traj_.target(), modes::kFraCarry_rad,
-                       arm::panda_limits_scaled(params_.get(ParamId::kArmDropSpeedFraction)));
-        fra_traj_frame_ = 0;
-        drop_phase_ = DropPhase::kToCarry;
-      } else if (drop_phase_ == DropPhase::kToCarry && fra_traj_.done(fra_traj_frame_)) {
-        drop_phase_ = DropPhase::kDone;
-      }
       break;
     }
     case Mode::Nav:
@@ -289,7 +294,7 @@ void Controller::follower_torque(const CycleInput& in, Vec7& tau) {
 void Controller::update_navigation(const ArmKin& lra, CycleOutput& out) {
   (void)out;
   x_lra_m_ = lra.flange.p_m.x() - lra_home_.p_m.x();
-  gamma_lra_rad_ = yaw_between(lra.flange.R, lra_home_.R);
+  gamma_lra_rad_ = arm::flange_twist_rad(lra.flange.R, lra_home_.R);  // eq. 8
   const bool stale = (fault_flags_ & (kFaultLraStateLost | kFaultFraStateLost)) != 0;
   if (modes_.mode() != Mode::Nav || stale) {
     nav_cmd_ = modes::NavCommand{};

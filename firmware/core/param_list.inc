@@ -204,3 +204,6 @@ HARMONI_PARAM(kArmFraCameraZ, 462, "arm.fra.camera_z", Float, 0.0, -0.3, 0.3, "m
               "Eye-in-hand camera origin along the FRA flange's z (out of the hand)")
 HARMONI_PARAM(kNavFootprintRear, 463, "nav.footprint.rear", Float, 0.21, 0.0, 1.0, "m", false,
               "The footprint's rear edge behind the rear axle; its centre is length / 2 - rear ahead")
+// --- control laws: leader return about γ (eq. 8) ---
+HARMONI_PARAM(kArmWsKHomeGamma, 440, "arm.lra.ws_home_stiffness_gamma", Float, 3.0, 0.0, 30.0, "Nm/rad", true,
+              "Spring about the leader flange's own z axis that drives gamma home after VB_e (eq. 8)")

@@ -24,18 +24,30 @@ Eigen::Vector3d rot_error(const Eigen::Matrix3d& R, const Eigen::Matrix3d& R_ref
   return 0.5 * Eigen::Vector3d(E(2, 1) - E(1, 2), E(0, 2) - E(2, 0), E(1, 0) - E(0, 1));
 }
 
+// The distraction times come from a stream of their own, derived from the seed, so that the
+// motor noise of one seed is the same with and without distractions.
+// (splitmix64 of the seed with a tag: unrelated to the motor stream for every seed).
+std::uint64_t distraction_seed(std::uint64_t seed) {
+  std::uint64_t z = seed + 0x9E3779B97F4A7C15ull * 0x64697374ull;  // "dist"
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  return z ^ (z >> 31);
+}
+
 }  // namespace
 
 OperatorModel::OperatorModel(const Scenario& sc, const OperatorConfig& cfg, std::uint64_t seed)
     : sc_(sc),
       cfg_(cfg),
-      rng_(seed),
+      motor_rng_(seed),
+      distraction_rng_(distraction_seed(seed)),
       delay_frames_(static_cast<std::size_t>(std::lround(sc.operator_delay_s * 1000.0))) {}
 
-void OperatorModel::navigation_intent(const OperatorView& seen, double& dx_m, double& gamma_rad) {
+void OperatorModel::navigation_intent(const OperatorView& seen, double& dx_m,
+                                      double& twist_left_rad) {
   const auto& path = sc_.operator_path;
   dx_m = 0.0;
-  gamma_rad = 0.0;
+  twist_left_rad = 0.0;
   if (path.size() < 2 || route_done_) return;
   // Pure pursuit on the person's own route: the point a lookahead ahead along it.
   const double px = seen.base_x_m;
@@ -57,11 +69,13 @@ void OperatorModel::navigation_intent(const OperatorView& seen, double& dx_m, do
   double v = cfg_.cruise_mps * std::max(0.3, std::cos(err));
   if (seg_ + 2 >= path.size()) v = std::min(v, 0.6 * to_goal + 0.05);  // slow down to stop
   const double w = cfg_.k_heading * err;
-  // Invert eq. 7 and eq. 8 as the person has learnt them.
+  // Invert eq. 7 and eq. 8 as the person has learnt them: push to go, twist the handle the way
+  // the base should turn (left, counter-clockwise seen from above, to turn left), by the turn
+  // rate over the gain |K_r|. Turning needs the handle out of the dead band, as driving does.
   const double span = cfg_.vb_outer_m - cfg_.vb_inner_m;
   dx_m = v > 0.02 ? cfg_.vb_inner_m + 0.01 + v * span / cfg_.k_v : 0.0;
   dx_m = std::min(dx_m, cfg_.vb_outer_m - 0.03);
-  gamma_rad = std::clamp(w / cfg_.k_r, -0.5, 0.5);
+  twist_left_rad = std::clamp(w / std::fabs(cfg_.k_r), -0.5, 0.5);
 }
 
 Eigen::Matrix<double, 6, 1> OperatorModel::hand_wrench(const OperatorView& v,
@@ -81,10 +95,16 @@ OperatorAction OperatorModel::act(const OperatorView& now) {
   while (delayed_.size() > delay_frames_ + 1) delayed_.pop_front();
   const OperatorView& seen = delayed_.front();  // what the person has taken in by now
 
+  // Motor noise: slowly varying, multiplicative on the hand's intent (the person is not a
+  // controller). Drawn every frame whatever the person sees, so frame k's noise depends on the
+  // seed alone and the three conditions of one seed share it.
+  std::normal_distribution<double> n(0.0, 1.0);
+  noise_state_ = 0.995 * noise_state_ + 0.1 * sc_.operator_noise * n(motor_rng_);
+
   // Distraction: a blank of 1.5 s now and then; the hand holds its intent.
   if (cfg_.distraction && blank_left_ == 0) {
     std::bernoulli_distribution start(cfg_.distraction_rate_per_s / 1000.0);
-    if (start(rng_)) {
+    if (start(distraction_rng_)) {
       blank_left_ = static_cast<std::uint32_t>(cfg_.blank_s * 1000.0);
       ++blanks_;
     }
@@ -106,15 +126,14 @@ OperatorAction OperatorModel::act(const OperatorView& now) {
       double dx = 0.0;
       double g = 0.0;
       navigation_intent(seen, dx, g);
-      // Slowly varying multiplicative noise: the person is not a controller.
-      std::normal_distribution<double> n(0.0, 1.0);
-      noise_state_ = 0.995 * noise_state_ + 0.1 * sc_.operator_noise * n(rng_);
       dx_m_ = dx * (1.0 + noise_state_);
-      gamma_rad_ = g * (1.0 + noise_state_);
+      twist_left_rad_ = g * (1.0 + noise_state_);
     }
     const Eigen::Vector3d p = now.home_p + Eigen::Vector3d(dx_m_, 0.0, 0.0);
+    // The hand turns the handle about the vertical (the LRA base +z, as the person sees it).
     const Eigen::Matrix3d R =
-        Eigen::AngleAxisd(gamma_rad_, Eigen::Vector3d::UnitZ()).toRotationMatrix() * now.home_R;
+        Eigen::AngleAxisd(twist_left_rad_, Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+        now.home_R;
     a.wrench = hand_wrench(now, p, R, 1.0);
     return a;
   }
@@ -129,10 +148,11 @@ OperatorAction OperatorModel::act(const OperatorView& now) {
   Eigen::Vector3d tcp_goal = seen.object + Eigen::Vector3d(0.0, 0.0, 0.10);
   if (manip_stage_ >= 1) tcp_goal = seen.object;
   if (manip_stage_ >= 3) tcp_goal = lift_goal_;
-  // A person reaches smoothly: the goal the hand pulls to moves at a bounded speed.
+  // A person reaches smoothly: the goal the hand pulls to moves at a bounded speed, and not at
+  // all while they cannot see (or the hand would lunge after the blank to catch up).
   const Eigen::Vector3d step = tcp_goal - manip_goal_;
   const double max_step = cfg_.reach_speed_mps * 0.001;
-  manip_goal_ += step.norm() > max_step ? step * (max_step / step.norm()) : step;
+  if (!a.view_blank) manip_goal_ += step.norm() > max_step ? step * (max_step / step.norm()) : step;
   const double err = (now.fra_tcp - tcp_goal).norm();
   switch (manip_stage_) {
     case 0:

@@ -238,7 +238,8 @@ void SimWorld::measure(std::uint64_t f, const app::CycleOutput& out, const app::
   if (driving) m_.base_track.push_back({f / 10, nb.x_m, nb.y_m});
   // Deviation: the base against the reference pose the cue pulled it to `lag` samples earlier.
   const std::size_t lag =
-      static_cast<std::size_t>(ctl.params().get_int(core::ParamId::kHapticLookahead));
+      deviation_lag_samples(ctl.params().get_int(core::ParamId::kHapticLookahead),
+                            ctl.params().get(core::ParamId::kNavDwaOutputDt));
   if (ref_history_.size() > lag) {
     const auto [valid, ref] = ref_history_.front();
     ref_history_.pop_front();
