@@ -187,7 +187,7 @@ void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const Ar
   const double alpha = params_.get(ParamId::kArmNsAlpha);
   const Vec7 v_ns = alpha * (q - q) - 2.0 * std::sqrt(alpha) * dq;
   Vec7 tau_ns = Vec7::Zero();
-  arm::project_nullspace(lra.J, params_.get(ParamId::kArmNsLambda), v_ns, tau_ns);
+  arm::project_nullspace(lra.J, arm::nullspace_damping_from_params(params_), v_ns, tau_ns);
 
   const Vec7 k_align = Vec7::Constant(params_.get(ParamId::kArmAlignK));
   const Vec7 d_align = Vec7::Constant(params_.get(ParamId::kArmAlignD));

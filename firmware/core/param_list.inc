@@ -4,7 +4,8 @@
 // HARMONI_PARAM(Enum, id, "dotted.name", type, default, min, max, "unit", live, "description")
 // type: Float, Int or Bool. live: true if it may change while the robots move.
 
-// --- arm: torque shaping and safety (ids 1 and 2 are retired: never reuse them) ---
+// --- arm: torque shaping and safety (ids 1 and 2 are retired: never reuse them; the list of
+// retired ids is kRetiredParamIds in params.hpp) ---
 HARMONI_PARAM(kArmTauRateLimit, 3, "arm.safety.tau_rate_limit", Float, 1.0, 0.01, 1.0, "Nm/cycle", false,
               "Largest change of any commanded joint torque in one 1 ms cycle")
 HARMONI_PARAM(kArmMovingThreshold, 4, "arm.safety.moving_threshold", Float, 0.02, 0.001, 0.5, "rad/s", false,
@@ -144,8 +145,6 @@ HARMONI_PARAM(kArmFraReflectRot, 315, "arm.fra.reflect_stiffness_rot", Float, 10
               "K_fra rotational: the follower's orientation error felt on the leader")
 HARMONI_PARAM(kArmNsAlpha, 316, "arm.ns.alpha", Float, 1.0, 0.0, 50.0, "Nm/rad", true,
               "eq. 3 null-space stiffness alpha; the damping is beta = 2 sqrt(alpha)")
-HARMONI_PARAM(kArmNsLambda, 318, "arm.ns.lambda", Float, 0.2, 0.001, 1.0, "", true,
-              "Damping lambda of the pseudo-inverse (J J^T + lambda^2 I)^-1 J")
 HARMONI_PARAM(kArmAlignK, 320, "arm.lra.align_stiffness", Float, 300.0, 0.0, 1000.0, "Nm/rad", true,
               "Leader joint stiffness while it is driven to the follower (ALIGN) and homed (RETURN)")
 HARMONI_PARAM(kArmAlignD, 321, "arm.lra.align_damping", Float, 25.0, 0.0, 100.0, "Nm*s/rad", true,
@@ -162,6 +161,14 @@ HARMONI_PARAM(kArmDropSpeedFraction, 326, "arm.fra.drop_speed_fraction", Float, 
               "Fraction of the Panda's joint velocity/acceleration/jerk limits used for the drop motion")
 HARMONI_PARAM(kArmDropOpenFrames, 327, "arm.fra.drop_open_frames", Int, 500, 50, 5000, "frames", false,
               "Time the follower waits over the bin with the gripper open")
+// eq. 3's pseudo-inverse is exact away from singularities and damped only near them; id 318
+// (arm.ns.lambda, a constant damping everywhere) is retired.
+HARMONI_PARAM(kArmNsSigmaThreshold, 330, "arm.ns.sigma_threshold", Float, 0.05, 0.005, 0.5, "", true,
+              "epsilon: below this smallest singular value of the leader's J the null-space "
+              "pseudo-inverse is damped (eq. 3)")
+HARMONI_PARAM(kArmNsLambdaMax, 331, "arm.ns.lambda_max", Float, 0.05, 0.01, 1.0, "", true,
+              "lambda_max: damping at a singularity, lambda^2 = lambda_max^2 (1 - (sigma/epsilon)^2) "
+              "below epsilon (eq. 3); keep it at most epsilon, or N changes abruptly near epsilon")
 // --- modes: the state machine (issue 4) ---
 HARMONI_PARAM(kModesMarkerId, 400, "modes.marker_id", Int, 7, 0, 1023, "", true,
               "ArUco id of the object's marker; any other id never switches modes")

@@ -67,6 +67,16 @@ static_assert(
       return true;
     }(),
     "parameter ids must stay below 1024");
+static_assert(
+    [] {
+      for (const auto& d : kParamTable) {
+        for (const std::uint16_t retired : kRetiredParamIds) {
+          if (d.id == retired) return false;
+        }
+      }
+      return true;
+    }(),
+    "a parameter uses a retired id (kRetiredParamIds): give it the next free id instead");
 
 }  // namespace
 

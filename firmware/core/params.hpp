@@ -36,6 +36,21 @@ inline constexpr ParamDef kParamTable[] = {
 };
 inline constexpr std::size_t kParamCount = sizeof(kParamTable) / sizeof(kParamTable[0]);
 
+// A parameter's default as the table gives it, at compile time: config structs take their
+// defaults from here (`double k = core::kParamDefault<ParamId::kX>;`), so no default is written
+// twice.
+constexpr double param_default(ParamId id) {
+  for (const ParamDef& d : kParamTable) {
+    if (d.id == static_cast<std::uint16_t>(id)) return d.def;
+  }
+  return 0.0;  // unreachable: every ParamId names a row of the table
+}
+template <ParamId id>
+inline constexpr double kParamDefault = param_default(id);
+
+// Ids that once named a parameter and must never name another one (param_list.inc header).
+inline constexpr std::uint16_t kRetiredParamIds[] = {1, 2, 318};
+
 // A value as the host sends it: its type as written (1.5 is Float, 3 is Int, true is Bool).
 struct ParamValue {
   ParamType type = ParamType::Float;

@@ -1,6 +1,8 @@
 // Kinematics benchmarks, one binary and one run (issue 3 targets, 2-core VM):
 //   generated FK + Jacobian (flange) <= 200 ns and >= 8x faster than KDL FK + Jacobian;
 //   Cholesky null-space projector >= 10x faster than a fixed-size JacobiSVD one.
+// And eq. 3's projector before (constant λ = 0.2) and after (σ_min by Jacobi sweeps, damped only
+// below ε), as N and as the N·v the controller calls, medians from the same run.
 // A reporter keeps each benchmark's median (or its single run) and the ratios print at the end.
 #include <benchmark/benchmark.h>
 
@@ -112,6 +114,50 @@ void BM_ProjectorCholesky(benchmark::State& state) {
 }
 BENCHMARK(BM_ProjectorCholesky);
 
+// The damping only near singularities: σ_min of J by Jacobi sweeps on J·Jᵀ, then λ(σ_min).
+void BM_ProjectorSingularityDamped(benchmark::State& state) {
+  harmoni::arm::Matrix7d N;
+  const harmoni::arm::NullspaceDamping damping;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    harmoni::arm::nullspace_projector(jacobians()[i++ % kPool], damping, N);
+    benchmark::DoNotOptimize(N);
+  }
+}
+BENCHMARK(BM_ProjectorSingularityDamped);
+
+// What the controller calls every frame (eq. 3): N·v, before and after.
+void BM_ProjectNullspaceConstantLambda(benchmark::State& state) {
+  harmoni::arm::Vector7d v = harmoni::arm::Vector7d::LinSpaced(-1.0, 1.0);
+  harmoni::arm::Vector7d tau;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    harmoni::arm::project_nullspace(jacobians()[i++ % kPool], kLambda, v, tau);
+    benchmark::DoNotOptimize(tau);
+  }
+}
+BENCHMARK(BM_ProjectNullspaceConstantLambda);
+
+void BM_ProjectNullspaceSingularityDamped(benchmark::State& state) {
+  harmoni::arm::Vector7d v = harmoni::arm::Vector7d::LinSpaced(-1.0, 1.0);
+  harmoni::arm::Vector7d tau;
+  const harmoni::arm::NullspaceDamping damping;
+  std::size_t i = 0;
+  for (auto _ : state) {
+    harmoni::arm::project_nullspace(jacobians()[i++ % kPool], damping, v, tau);
+    benchmark::DoNotOptimize(tau);
+  }
+}
+BENCHMARK(BM_ProjectNullspaceSingularityDamped);
+
+void BM_SmallestSingularValueJacobi(benchmark::State& state) {
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(harmoni::arm::smallest_singular_value(jacobians()[i++ % kPool]));
+  }
+}
+BENCHMARK(BM_SmallestSingularValueJacobi);
+
 // The franka_ros formulation on fixed-size types: N = I − Jᵀ·(Jᵀ)⁺ with the damped SVD of Jᵀ.
 void BM_ProjectorJacobiSvd(benchmark::State& state) {
   harmoni::arm::Matrix7d N;
@@ -200,6 +246,17 @@ int main(int argc, char** argv) {
   }
   if (chol > 0 && svd > 0) {
     std::printf("ratio JacobiSVD / Cholesky projector: %6.2fx (target >= 10x)\n", svd / chol);
+  }
+  const double n_damped = get("BM_ProjectorSingularityDamped");
+  const double nv_const = get("BM_ProjectNullspaceConstantLambda");
+  const double nv_damped = get("BM_ProjectNullspaceSingularityDamped");
+  const double sigma = get("BM_SmallestSingularValueJacobi");
+  std::printf(
+      "eq. 3 projector, constant lambda -> damped near singularities (ns): N %.1f -> %.1f, "
+      "N*v %.1f -> %.1f; sigma_min by Jacobi %.1f\n",
+      chol, n_damped, nv_const, nv_damped, sigma);
+  if (svd > 0 && n_damped > 0) {
+    std::printf("ratio JacobiSVD / damped projector:   %6.2fx\n", svd / n_damped);
   }
   return 0;
 }

@@ -15,6 +15,7 @@ TEST(KinZeroAlloc, KinematicsAndProjectorAllocateNothing) {
   arm::Matrix7d N;
   arm::Vector7d tau;
   gen::panda::JointVector q = gen::panda::JointVector::Constant(-0.5);
+  const arm::NullspaceDamping damping;
   double sink = 0.0;
   test::alloc_guard_reset();
   for (int n = 0; n < 1000; ++n) {
@@ -24,6 +25,9 @@ TEST(KinZeroAlloc, KinematicsAndProjectorAllocateNothing) {
     arm::nullspace_projector(J, 0.2, N);
     arm::project_nullspace(J, 0.2, q, tau);
     sink += N(0, 0) + tau(3) + k.frames[9].p(2);
+    arm::nullspace_projector(J, damping, N);
+    arm::project_nullspace(J, damping, q, tau);
+    sink += N(1, 1) + tau(2) + arm::smallest_singular_value(J);
   }
   EXPECT_EQ(test::alloc_guard_counts().total(), 0u);
   EXPECT_TRUE(std::isfinite(sink));
