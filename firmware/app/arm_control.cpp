@@ -48,18 +48,6 @@ Notification notification_for(Mode m) {
 
 }  // namespace
 
-modes::ModeConfig Controller::mode_config() const {
-  modes::ModeConfig c;
-  c.expected_marker_id = static_cast<std::uint32_t>(params_.get_int(ParamId::kModesMarkerId));
-  c.detections_needed = static_cast<std::uint32_t>(params_.get_int(ParamId::kModesDetections));
-  c.grasp_min_m = params_.get(ParamId::kModesGraspMin);
-  c.grasp_max_m = params_.get(ParamId::kModesGraspMax);
-  c.align_tol_rad = params_.get(ParamId::kModesAlignTol);
-  c.still_radps = params_.get(ParamId::kModesStill);
-  c.home_tol_rad = params_.get(ParamId::kModesAlignTol);
-  return c;
-}
-
 void Controller::run_control(const CycleInput& in, CycleOutput& out, core::LogRecordWriter& log) {
   ArmKin lra;
   ArmKin fra;
@@ -134,7 +122,7 @@ void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutp
   mi.drop_done = drop_phase_ == DropPhase::kDone && modes_.mode() == Mode::Drop;
   mi.force = static_cast<modes::ForceRequest>(in.force_mode <= 2 ? in.force_mode : 0);
 
-  const modes::Transition t = modes_.step(mi, mode_config());
+  const modes::Transition t = modes_.step(mi, mode_cfg_);
   if (t.happened()) {
     enter_mode(t.to, in);
     notify(out, t.reason == modes::TransitionReason::kForcedNav ||
@@ -187,7 +175,7 @@ void Controller::leader_torque(const CycleInput& in, const ArmKin& lra, const Ar
   const double alpha = params_.get(ParamId::kArmNsAlpha);
   const Vec7 v_ns = alpha * (q - q) - 2.0 * std::sqrt(alpha) * dq;
   Vec7 tau_ns = Vec7::Zero();
-  arm::project_nullspace(lra.J, arm::nullspace_damping_from_params(params_), v_ns, tau_ns);
+  arm::project_nullspace(lra.J, ns_damping_, v_ns, tau_ns);
 
   const Vec7 k_align = Vec7::Constant(params_.get(ParamId::kArmAlignK));
   const Vec7 d_align = Vec7::Constant(params_.get(ParamId::kArmAlignD));
@@ -294,14 +282,7 @@ void Controller::update_navigation(const ArmKin& lra, CycleOutput& out) {
     nav_cmd_ = modes::NavCommand{};
     return;
   }
-  modes::NavMappingConfig cfg;
-  cfg.vb_inner_m = params_.get(ParamId::kNavMapVbInner);
-  cfg.vb_outer_m = params_.get(ParamId::kNavMapVbOuter);
-  cfg.k_v_free = params_.get(ParamId::kNavMapKvFree);
-  cfg.k_v_near = params_.get(ParamId::kNavMapKvNear);
-  cfg.k_r = params_.get(ParamId::kNavMapKr);
-  cfg.v_max_mps = params_.get(ParamId::kNavMapVMax);
-  nav_cmd_ = nav_map_.update(x_lra_m_, gamma_lra_rad_, obstacle_near_, cfg);  // eq. 7, eq. 8
+  nav_cmd_ = nav_map_.update(x_lra_m_, gamma_lra_rad_, obstacle_near_, nav_map_cfg_);  // eq. 7, 8
 }
 
 }  // namespace harmoni::app

@@ -97,6 +97,7 @@ void Controller::step(const CycleInput& in, CycleOutput& out) {
 
   // Parameter changes land at the frame boundary, before any task reads them.
   apply_params(in, out, log);
+  if (config_changes_ != params_.change_count()) refresh_configs();
   track_arm_freshness(in, out);
   if (in.has_base_pose) pose_ = in.base_pose;
 
@@ -163,6 +164,15 @@ void Controller::apply_params(const CycleInput& in, CycleOutput& out, core::LogR
   }
 }
 
+void Controller::refresh_configs() {
+  base_.set_config(base::base_config_from_params(params_));
+  mode_cfg_ = modes::mode_config_from_params(params_);
+  nav_map_cfg_ = modes::nav_mapping_config_from_params(params_);
+  cue_cfg_ = modes::haptic_cue_config_from_params(params_);
+  ns_damping_ = arm::nullspace_damping_from_params(params_);
+  config_changes_ = params_.change_count();
+}
+
 void Controller::track_arm_freshness(const CycleInput& in, CycleOutput& out) {
   const auto timeout = static_cast<std::uint32_t>(params_.get_int(ParamId::kArmStateTimeout));
   const std::uint32_t before = fault_flags_;
@@ -182,10 +192,6 @@ void Controller::track_arm_freshness(const CycleInput& in, CycleOutput& out) {
 }
 
 void Controller::run_base(const CycleInput& in, CycleOutput& out) {
-  if (base_config_changes_ != params_.change_count()) {
-    base_.set_config(base::base_config_from_params(params_));
-    base_config_changes_ = params_.change_count();
-  }
   base_.step(in.can_rx.data(), in.can_rx.size(), nav_cmd_.v_x_mps, nav_cmd_.v_gamma_radps,
              out.can_tx);
   const base::BaseStatus& st = base_.status();
@@ -229,12 +235,7 @@ void Controller::run_nav_cue(CycleOutput& out) {
   if (ref_valid_) {
     ref_ = traj.at(params_.get_int(ParamId::kHapticLookahead));
   }
-  modes::HapticCueConfig cfg;
-  cfg.k_x_Npm = params_.get(ParamId::kHapticKx);
-  cfg.k_yaw_Nmprad = params_.get(ParamId::kHapticKyaw);
-  cfg.k_r = params_.get(ParamId::kNavMapKr);
-  cfg.enabled = params_.get_bool(ParamId::kHapticEnabled);
-  cue_ = modes::compute_haptic_cue(pose_, ref_, ref_valid_, cfg);  // eq. 9
+  cue_ = modes::compute_haptic_cue(pose_, ref_, ref_valid_, cue_cfg_);  // eq. 9
 }
 
 void Controller::run_log(const CycleInput& in, CycleOutput& out, core::LogRecordWriter& log) {

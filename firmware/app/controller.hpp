@@ -6,6 +6,7 @@
 
 #include "firmware/app/cycle_io.hpp"
 #include "firmware/app/cycle_log.hpp"
+#include "firmware/arm/damped_pinv.hpp"
 #include "firmware/arm/haptic_laws.hpp"
 #include "firmware/arm/joint_trajectory.hpp"
 #include "firmware/arm/torque_shaping.hpp"
@@ -81,7 +82,7 @@ class Controller {
                      arm::Vec7& tau) const;
   void follower_torque(const CycleInput& in, arm::Vec7& tau);
   void update_navigation(const ArmKin& lra, CycleOutput& out);
-  modes::ModeConfig mode_config() const;
+  void refresh_configs();
   bool moving(const CycleInput& in) const;
   static void notify(CycleOutput& out, Notification n);
 
@@ -112,7 +113,13 @@ class Controller {
   ObstacleLog obstacle_log_;  // the costmap's lidar layer, a pass every kObstaclePassFrames
   MapLog map_log_;  // the map and goal as given, written into the log after set_map/set_goal
   std::uint32_t nav_config_changes_ = ~0u;
-  std::uint32_t base_config_changes_ = ~0u;  // param change count the base config was built at
+  // The modules' configurations from the parameter table, rebuilt together by refresh_configs()
+  // whenever the parameters change (the planner's waits until it is idle: run_nav_plan).
+  modes::ModeConfig mode_cfg_;
+  modes::NavMappingConfig nav_map_cfg_;
+  modes::HapticCueConfig cue_cfg_;
+  arm::NullspaceDamping ns_damping_;
+  std::uint32_t config_changes_ = ~0u;  // param change count the configs were built at
   BasePose pose_{};
   BasePose ref_{};
   bool ref_valid_ = false;

@@ -205,3 +205,14 @@ HARMONI_PARAM(kHapticLookahead, 433, "haptic.lookahead_steps", Int, 40, 1, 170, 
               "Trajectory step the cue pulls towards (the paper's t+40)")
 HARMONI_PARAM(kNavDwaSpeedBias, 233, "nav.dwa.speed_bias", Float, 0.5, 0.0, 10.0, "", true,
               "Cost of standing still relative to full speed (Fox 1997 velocity term; 0 = ROS)")
+// --- modes, teleop and haptic: tunables that were constants in the code (ids 450-459) ---
+HARMONI_PARAM(kHapticFMax, 450, "haptic.f_max", Float, 10.0, 0.0, 30.0, "N", true,
+              "Saturation of the haptic cue's force along the leader's x (eq. 9)")
+HARMONI_PARAM(kHapticMMax, 451, "haptic.m_max", Float, 1.5, 0.0, 5.0, "Nm", true,
+              "Saturation of the haptic cue's moment about the leader's z (eq. 9)")
+HARMONI_PARAM(kModesGraspLateralMax, 452, "modes.grasp_lateral_max_distance", Float, 0.15, 0.0, 0.5,
+              "m", true, "Largest sideways offset of the object from the follower that counts as graspable")
+HARMONI_PARAM(kModesDetectionGap, 453, "modes.detection_gap", Int, 300, 1, 5000, "frames", true,
+              "Frames without any marker detection after which the detection count restarts")
+HARMONI_PARAM(kNavMapVGammaMax, 454, "teleop.v_gamma_max", Float, 0.5, 0.0, 1.5, "rad/s", true,
+              "Cap of the base turn rate the leader commands (eq. 8)")

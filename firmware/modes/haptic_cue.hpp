@@ -3,20 +3,28 @@
 // non-zero. The target is the planned trajectory's pose 40 steps ahead; the error is expressed in
 // the base's body frame, then mapped to the LRA flange through the same axes the operator uses to
 // command the base (eq. 7 and eq. 8), so the cue pulls the hand the way the base should go.
+#include "firmware/core/params.hpp"
 #include "firmware/nav/nav_types.hpp"
 
 namespace harmoni::modes {
 
 using Pose2 = nav::Pose2;
 
+// The haptic.* parameters (and teleop.k_r), defaults from the table;
+// haptic_cue_config_from_params (in modes_config.cpp) fills it from the store.
 struct HapticCueConfig {
-  double k_x_Npm = 40.0;      // along LRA x per metre of along-track error
-  double k_yaw_Nmprad = 2.0;  // about LRA z per radian of heading error
-  double f_max_N = 10.0;
-  double m_max_Nm = 1.5;
-  double k_r = -1.0;    // eq. 8's sign: turning the LRA by +γ turns the base by K_r·γ
-  bool enabled = true;  // false: experiment condition "no haptic"
+  // Along LRA x per metre of along-track error, about LRA z per radian of heading error.
+  double k_x_Npm = core::kParamDefault<core::ParamId::kHapticKx>;
+  double k_yaw_Nmprad = core::kParamDefault<core::ParamId::kHapticKyaw>;
+  double f_max_N = core::kParamDefault<core::ParamId::kHapticFMax>;  // saturation
+  double m_max_Nm = core::kParamDefault<core::ParamId::kHapticMMax>;
+  // eq. 8's sign: turning the LRA by +γ turns the base by K_r·γ.
+  double k_r = core::kParamDefault<core::ParamId::kNavMapKr>;
+  // false: experiment condition "no haptic".
+  bool enabled = core::kParamDefault<core::ParamId::kHapticEnabled> != 0.0;
 };
+
+HapticCueConfig haptic_cue_config_from_params(const core::ParamStore& p);
 
 struct HapticCue {
   double along_track_m = 0.0;  // reference error, always computed and logged

@@ -11,6 +11,8 @@
 #include <array>
 #include <cstdint>
 
+#include "firmware/core/params.hpp"
+
 namespace harmoni::modes {
 
 enum class Mode : std::uint8_t { Nav = 0, Align = 1, Manip = 2, Drop = 3, Return = 4 };
@@ -31,17 +33,26 @@ const char* reason_name(TransitionReason r);
 
 enum class ForceRequest : std::uint8_t { kNone = 0, kNav = 1, kManip = 2 };
 
+// The modes.* parameters, defaults from the table; mode_config_from_params (in
+// modes_config.cpp) fills it from the store.
 struct ModeConfig {
-  std::uint32_t expected_marker_id = 7;
-  std::uint32_t detections_needed = 5;       // N consecutive detections
-  std::uint32_t detection_gap_frames = 300;  // a longer gap restarts the count
-  double grasp_min_m = 0.20;
-  double grasp_max_m = 0.45;
-  double grasp_lateral_max_m = 0.15;
-  double align_tol_rad = 0.05;  // max |q_lra - q_fra| to enter MANIP
-  double still_radps = 0.05;    // max |dq_lra| counted as still
-  double home_tol_rad = 0.05;   // RETURN is done within this of home
+  std::uint32_t expected_marker_id =
+      static_cast<std::uint32_t>(core::kParamDefault<core::ParamId::kModesMarkerId>);
+  std::uint32_t detections_needed =  // N consecutive detections
+      static_cast<std::uint32_t>(core::kParamDefault<core::ParamId::kModesDetections>);
+  std::uint32_t detection_gap_frames =  // a longer gap restarts the count
+      static_cast<std::uint32_t>(core::kParamDefault<core::ParamId::kModesDetectionGap>);
+  double grasp_min_m = core::kParamDefault<core::ParamId::kModesGraspMin>;
+  double grasp_max_m = core::kParamDefault<core::ParamId::kModesGraspMax>;
+  double grasp_lateral_max_m = core::kParamDefault<core::ParamId::kModesGraspLateralMax>;
+  // max |q_lra - q_fra| to enter MANIP
+  double align_tol_rad = core::kParamDefault<core::ParamId::kModesAlignTol>;
+  double still_radps = core::kParamDefault<core::ParamId::kModesStill>;  // max |dq_lra|, still
+  // RETURN is done within this of home (the same tolerance as ALIGN)
+  double home_tol_rad = core::kParamDefault<core::ParamId::kModesAlignTol>;
 };
+
+ModeConfig mode_config_from_params(const core::ParamStore& p);
 
 struct ModeInputs {
   bool marker_fresh = false;  // a detection arrived this frame

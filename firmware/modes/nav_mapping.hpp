@@ -5,17 +5,23 @@
 // (m, positive = pushed away from the operator = forward); gamma_lra its rotation about the LRA
 // base z axis (rad, counter-clockwise seen from above). The base command is v_x (m/s, positive =
 // forward) and v_gamma (rad/s, counter-clockwise seen from above), in the Hunter's body frame.
+#include "firmware/core/params.hpp"
+
 namespace harmoni::modes {
 
+// The teleop.* parameters, defaults from the table; nav_mapping_config_from_params (in
+// modes_config.cpp) fills it from the store.
 struct NavMappingConfig {
-  double vb_inner_m = 0.05;        // VB_i: dead band
-  double vb_outer_m = 0.4;         // VB_e: beyond it the LRA no longer commands the base
-  double k_v_free = 0.5;           // K_v with no obstacle near
-  double k_v_near = 0.2;           // K_v with an obstacle near
-  double k_r = -1.0;               // K_r (eq. 8)
-  double v_max_mps = 0.5;          // base speed cap
-  double v_gamma_max_radps = 0.5;  // turn-rate cap
+  double vb_inner_m = core::kParamDefault<core::ParamId::kNavMapVbInner>;  // VB_i: dead band
+  double vb_outer_m = core::kParamDefault<core::ParamId::kNavMapVbOuter>;  // VB_e: see eq. 7
+  double k_v_free = core::kParamDefault<core::ParamId::kNavMapKvFree>;     // K_v, no obstacle near
+  double k_v_near = core::kParamDefault<core::ParamId::kNavMapKvNear>;     // K_v, an obstacle near
+  double k_r = core::kParamDefault<core::ParamId::kNavMapKr>;              // K_r (eq. 8)
+  double v_max_mps = core::kParamDefault<core::ParamId::kNavMapVMax>;      // base speed cap
+  double v_gamma_max_radps = core::kParamDefault<core::ParamId::kNavMapVGammaMax>;  // turn cap
 };
+
+NavMappingConfig nav_mapping_config_from_params(const core::ParamStore& p);
 
 struct NavCommand {
   double v_x_mps = 0.0;

@@ -2,6 +2,7 @@ add_executable(harmoni_modes_tests
   mode_machine_test.cpp
   nav_mapping_test.cpp
   haptic_cue_test.cpp
+  modes_config_test.cpp
   joint_trajectory_test.cpp
 )
 target_link_libraries(harmoni_modes_tests PRIVATE harmoni_test_support)

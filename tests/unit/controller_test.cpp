@@ -182,6 +182,28 @@ TEST(Controller, ParameterCommitLandsAtTheFrameBoundary) {
   EXPECT_NEAR(r.out.telemetry.v_gamma_cmd_radps, -0.2, 1e-9);  // the new K_r in the same frame
 }
 
+// The configs are rebuilt from the table whenever it changes, and only from it: a later change
+// of another parameter keeps the first one's effect.
+TEST(Controller, TurnRateCapParameterTakesEffectInTheFrameItIsCommitted) {
+  Rig r;
+  r.in.lra.q_rad[0] += 0.8;  // eq. 8 asks for -0.8 rad/s
+  r.step();
+  EXPECT_NEAR(r.out.telemetry.v_gamma_cmd_radps, -0.5, 1e-12);  // today's cap
+  r.in.params.commit_id = 1;
+  r.in.params.items.push_back(
+      {static_cast<std::uint16_t>(core::ParamId::kNavMapVGammaMax), {core::ParamType::Float, 0.3}});
+  r.step();
+  EXPECT_TRUE(r.out.param_ack.result.ok());
+  EXPECT_NEAR(r.out.telemetry.v_gamma_cmd_radps, -0.3, 1e-12);
+  r.in.params.commit_id = 2;
+  r.in.params.items.clear();
+  r.in.params.items.push_back(
+      {static_cast<std::uint16_t>(core::ParamId::kHapticKx), {core::ParamType::Float, 20.0}});
+  r.step();
+  EXPECT_TRUE(r.out.param_ack.result.ok());
+  EXPECT_NEAR(r.out.telemetry.v_gamma_cmd_radps, -0.3, 1e-12);
+}
+
 TEST(Controller, NonLiveParameterIsRefusedWhileAnArmMoves) {
   Rig r;
   r.in.fra.dq_radps[1] = 0.5;
