@@ -11,17 +11,24 @@
 // Virtual boundaries: inside VB_i nothing is commanded (neither v_x nor v_gamma); beyond VB_e
 // the leader is driven home, in x and about gamma, and commands nothing until it is back inside
 // VB_i.
+#include "firmware/core/params.hpp"
+
 namespace harmoni::modes {
 
+// The teleop.* parameters, defaults from the table; nav_mapping_config_from_params (in
+// modes_config.cpp) fills it from the store.
 struct NavMappingConfig {
-  double vb_inner_m = 0.05;        // VB_i: dead band of x, for v_x and v_gamma alike
-  double vb_outer_m = 0.4;         // VB_e: beyond it the LRA no longer commands the base
-  double k_v_free = 0.5;           // K_v with no obstacle near
-  double k_v_near = 0.2;           // K_v with an obstacle near
-  double k_r = -1.0;               // K_r (eq. 8)
-  double v_max_mps = 0.5;          // base speed cap
-  double v_gamma_max_radps = 0.5;  // turn-rate cap
+  double vb_inner_m = core::kParamDefault<core::ParamId::kNavMapVbInner>;  // VB_i: dead band of x,
+                                                                           // for v_x and v_gamma
+  double vb_outer_m = core::kParamDefault<core::ParamId::kNavMapVbOuter>;  // VB_e: see eq. 7
+  double k_v_free = core::kParamDefault<core::ParamId::kNavMapKvFree>;     // K_v, no obstacle near
+  double k_v_near = core::kParamDefault<core::ParamId::kNavMapKvNear>;     // K_v, an obstacle near
+  double k_r = core::kParamDefault<core::ParamId::kNavMapKr>;              // K_r (eq. 8)
+  double v_max_mps = core::kParamDefault<core::ParamId::kNavMapVMax>;      // base speed cap
+  double v_gamma_max_radps = core::kParamDefault<core::ParamId::kNavMapVGammaMax>;  // turn cap
 };
+
+NavMappingConfig nav_mapping_config_from_params(const core::ParamStore& p);
 
 struct NavCommand {
   double v_x_mps = 0.0;
