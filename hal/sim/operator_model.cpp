@@ -10,7 +10,8 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint8_t kModeNav = 0, kModeManip = 2;
 constexpr std::uint8_t kKeyGrasp = 0x1, kKeyDrop = 0x2;
-constexpr double kTcpOffset_m = 0.1034;  // flange to TCP along the flange z (panda.md)
+constexpr double kTcpOffset_m = 0.1034;        // flange to TCP along the flange z (panda.md)
+constexpr double kGraspAboveCentre_m = 0.008;  // the TCP's grasp height above the object centre
 
 double wrap(double a) {
   while (a > kPi) a -= 2 * kPi;
@@ -48,7 +49,11 @@ void OperatorModel::navigation_intent(const OperatorView& seen, double& dx_m,
   const auto& path = sc_.operator_path;
   dx_m = 0.0;
   twist_left_rad = 0.0;
-  if (path.size() < 2 || route_done_) return;
+  if (path.size() < 2) return;
+  if (route_done_) {
+    creep_towards_object(seen, dx_m, twist_left_rad);
+    return;
+  }
   // Pure pursuit on the person's own route: the point a lookahead ahead along it.
   const double px = seen.base_x_m;
   const double py = seen.base_y_m;
@@ -72,10 +77,27 @@ void OperatorModel::navigation_intent(const OperatorView& seen, double& dx_m,
   // Invert eq. 7 and eq. 8 as the person has learnt them: push to go, twist the handle the way
   // the base should turn (left, counter-clockwise seen from above, to turn left), by the turn
   // rate over the gain |K_r|. Turning needs the handle out of the dead band, as driving does.
+  leader_command(v, w, dx_m, twist_left_rad);
+}
+
+void OperatorModel::leader_command(double v_mps, double w_radps, double& dx_m,
+                                   double& twist_left_rad) const {
   const double span = cfg_.vb_outer_m - cfg_.vb_inner_m;
-  dx_m = v > 0.02 ? cfg_.vb_inner_m + 0.01 + v * span / cfg_.k_v : 0.0;
+  dx_m = v_mps > 0.02 ? cfg_.vb_inner_m + 0.01 + v_mps * span / cfg_.k_v : 0.0;
   dx_m = std::min(dx_m, cfg_.vb_outer_m - 0.03);
-  twist_left_rad = std::clamp(w / std::fabs(cfg_.k_r), -0.5, 0.5);
+  twist_left_rad = std::clamp(w_radps / std::fabs(cfg_.k_r), -0.5, 0.5);
+}
+
+void OperatorModel::creep_towards_object(const OperatorView& seen, double& dx_m,
+                                         double& twist_left_rad) {
+  // At the end of their route the person waits for the switch to arm mode. If it does not come
+  // (the object on the screen sits a little off to the side of the arm), they creep towards it,
+  // turning the arm to face it, as long as it is still comfortably ahead.
+  if (++frames_at_route_end_ < cfg_.creep_after_frames) return;
+  const double ahead = seen.object.x();
+  if (!(ahead > cfg_.creep_min_ahead_m)) return;
+  const double bearing = std::atan2(seen.object.y(), ahead);
+  leader_command(cfg_.creep_mps, cfg_.k_heading * bearing, dx_m, twist_left_rad);
 }
 
 Eigen::Matrix<double, 6, 1> OperatorModel::hand_wrench(const OperatorView& v,
@@ -145,8 +167,10 @@ OperatorAction OperatorModel::act(const OperatorView& now) {
   // Manipulation: bring the follower's TCP to the object (first above it, then down), grasp,
   // lift, drop. The leader flange target is where the follower's flange should be.
   const Eigen::Vector3d tcp_to_flange = now.lra_p - now.fra_tcp;  // joint mirroring: same frames
+  // Down to the grasp, a person aims the fingers at the upper half of the object, clear of the
+  // stand it sits on (the fingertips reach about a centimetre below the TCP).
   Eigen::Vector3d tcp_goal = seen.object + Eigen::Vector3d(0.0, 0.0, 0.10);
-  if (manip_stage_ >= 1) tcp_goal = seen.object;
+  if (manip_stage_ >= 1) tcp_goal = seen.object + Eigen::Vector3d(0.0, 0.0, kGraspAboveCentre_m);
   if (manip_stage_ >= 3) tcp_goal = lift_goal_;
   // A person reaches smoothly: the goal the hand pulls to moves at a bounded speed, and not at
   // all while they cannot see (or the hand would lunge after the blank to catch up).

@@ -56,6 +56,11 @@ struct OperatorConfig {
   double distraction_rate_per_s = 1.0 / 15.0;
   double blank_s = 1.5;
   double reach_speed_mps = 0.08;  // how fast the person moves the gripper towards the object
+  // At the route's end without a switch to arm mode: after this long, creep towards the object
+  // (at creep_mps, turning the arm to face it) while it is more than creep_min_ahead_m ahead.
+  std::uint32_t creep_after_frames = 2000;
+  double creep_mps = 0.06;
+  double creep_min_ahead_m = 0.26;
   // Matches the firmware's defaults (teleop.*): the person has learnt the mapping.
   double vb_inner_m = 0.05, vb_outer_m = 0.4, k_v = 0.5, k_r = -1.0;
 };
@@ -72,6 +77,10 @@ class OperatorModel {
 
  private:
   void navigation_intent(const OperatorView& seen, double& dx_m, double& twist_left_rad);
+  void creep_towards_object(const OperatorView& seen, double& dx_m, double& twist_left_rad);
+  // Inverts eq. 7 and eq. 8 as the person has learnt them: a speed and a turn rate to a push
+  // (out of the dead band) and a twist of the handle.
+  void leader_command(double v_mps, double w_radps, double& dx_m, double& twist_left_rad) const;
   Eigen::Matrix<double, 6, 1> hand_wrench(const OperatorView& v, const Eigen::Vector3d& p_target,
                                           const Eigen::Matrix3d& R_target, double k_scale) const;
 
@@ -83,6 +92,7 @@ class OperatorModel {
   std::size_t delay_frames_;
   std::size_t seg_ = 0;
   bool route_done_ = false;
+  std::uint32_t frames_at_route_end_ = 0;
   double noise_state_ = 0.0;
   std::uint32_t blank_left_ = 0;
   std::uint32_t blanks_ = 0;

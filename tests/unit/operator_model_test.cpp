@@ -94,5 +94,33 @@ TEST(OperatorModel, ReachWaitsThroughABlankAndDoesNotLungeAfterIt) {
   EXPECT_EQ(checked, 3);
 }
 
+// At the end of their route, when the switch to arm mode does not come (the object sits a little
+// to the side of the arm), the person waits, then creeps towards the object turning the arm to
+// face it; with the object already close they do not.
+TEST(OperatorModel, CreepsTowardsTheObjectWhenTheSwitchDoesNotCome) {
+  for (const double side : {1.0, -1.0}) {
+    Scenario sc = paper_scenario();
+    sc.operator_delay_s = 0.0;
+    sc.operator_noise = 0.0;
+    sc.operator_path = {{sc.start_x_m, sc.start_y_m}, {sc.start_x_m + 0.05, sc.start_y_m}};
+    const OperatorConfig cfg;
+    OperatorModel op(sc, cfg, 1);
+    OperatorView v = start_view(sc);
+    v.object = Eigen::Vector3d(0.42, side * 0.16, 0.07);  // in the FRA base frame
+    OperatorAction act = op.act(v);
+    EXPECT_TRUE(op.finished_route());
+    for (std::uint32_t f = 1; f + 1 < cfg.creep_after_frames; ++f) act = op.act(v);
+    EXPECT_EQ(act.wrench[0], 0.0) << "waits at the route's end first";
+    for (int f = 0; f < 10; ++f) act = op.act(v);
+    EXPECT_GT(act.wrench[0], 0.0) << "then pushes forward";
+    EXPECT_GT(side * act.wrench[5], 0.0) << "and twists towards the object, side " << side;
+
+    OperatorModel close(sc, cfg, 1);
+    v.object = Eigen::Vector3d(0.24, side * 0.16, 0.07);
+    for (std::uint32_t f = 0; f < cfg.creep_after_frames + 10; ++f) act = close.act(v);
+    EXPECT_EQ(act.wrench[0], 0.0) << "the object is close enough: no creeping";
+  }
+}
+
 }  // namespace
 }  // namespace harmoni::hal
