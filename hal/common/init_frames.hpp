@@ -17,6 +17,10 @@ namespace harmoni::hal {
 
 using InitFrameFn = std::function<void(const app::CycleInput&, const app::CycleOutput&)>;
 
+// The firmware's own check of every value (type, finite, range), before anything is committed
+// or any output opened. Returns "" or the reason for the first refused one.
+std::string check_init_params(const std::vector<core::ParamAssignment>& values);
+
 // Returns "" or the firmware's reason for refusing a value (nothing is committed when a check
 // fails; batches before a refused one stay applied, as the firmware applies each atomically).
 // Commit ids count up from commit_base + 1; `changed` receives how many values differed.

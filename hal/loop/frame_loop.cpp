@@ -29,8 +29,9 @@ LoopResult run_frames(app::Controller& ctl, World& world, const LoopOptions& opt
   const LinkSay say = opt.say ? opt.say : [](const char*, const std::string&) {};
   const bool realtime = opt.pacing == Pacing::kRealTime;
 
-  // Start: everything that only reads comes first (arguments, the key, the parameter file, the
-  // world's init), so that bad input refuses the run before any output is opened.
+  // Start: everything that can refuse the run comes first (arguments, the key, the parameter
+  // file, the world's init, binding the link's port, the firmware's check of every init value),
+  // so that a refused start leaves every output file as it was.
   TargetLink link;
   LinkOptions lopt = opt.link;
   lopt.log_path = opt.log_path;
@@ -43,6 +44,21 @@ LoopResult run_frames(app::Controller& ctl, World& world, const LoopOptions& opt
     fail(res, std::move(e), 2);
     return res;
   }
+  if (std::string e = link.bind(ctl); !e.empty()) {  // a port already taken, a bad address
+    fail(res, std::move(e), 1);
+    return res;
+  }
+  if (opt.robot != nullptr) {
+    if (std::string e = check_robot_params(*opt.robot); !e.empty()) {
+      fail(res, std::move(e), 2);
+      return res;
+    }
+  }
+  if (std::string e = link.check_params(); !e.empty()) {
+    fail(res, std::move(e), 2);
+    return res;
+  }
+  // Only now, with nothing left that can refuse the start, are the outputs opened.
   Outputs outs;
   if (!opt.trace_path.empty()) {
     outs.trace = std::make_unique<TraceWriter>();
@@ -76,10 +92,7 @@ LoopResult run_frames(app::Controller& ctl, World& world, const LoopOptions& opt
     fail(res, std::move(e), 1);
     return res;
   }
-  if (std::string e = link.open(ctl, say); !e.empty()) {
-    fail(res, std::move(e), 1);
-    return res;
-  }
+  link.start(ctl, say);
   res.started = true;
   HostLinkServer* server = link.server();
 

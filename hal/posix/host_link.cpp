@@ -59,10 +59,15 @@ std::string HostLinkServer::open(HostLinkConfig cfg, const app::Controller& ctl)
   port_ = ntohs(a.sin_port);
   const auto& ex = ctl.executive();
   for (std::size_t i = 0; i < ex.task_count(); ++i) m.task_names.emplace_back(ex.task(i).name);
-  m.latest.frame = ctl.frame();
-  m.latest.task_count = ex.task_count();
-  for (std::size_t i = 0; i < core::kParamCount; ++i) m.latest.values[i] = ctl.params().value_at(i);
+  sync(ctl);
   return {};
+}
+
+void HostLinkServer::sync(const app::Controller& ctl) {
+  Impl& m = *impl_;
+  m.latest.frame = ctl.frame();
+  m.latest.task_count = ctl.executive().task_count();
+  for (std::size_t i = 0; i < core::kParamCount; ++i) m.latest.values[i] = ctl.params().value_at(i);
 }
 
 // ---------------------------------------------------------------- real-time side

@@ -91,6 +91,9 @@ class HostLinkServer {
   // Binds the socket; reads the task names and the parameter values before the loop starts.
   std::string open(HostLinkConfig cfg, const app::Controller& ctl);
   std::uint16_t port() const { return port_; }
+  // Before start_thread only: takes the controller's frame and parameter values again (the init
+  // frames after open() may have changed them).
+  void sync(const app::Controller& ctl);
 
   // --- real-time side: wait-free ---
   // Places a staged command into the frame's input (a parameter commit only if the frame

@@ -86,7 +86,14 @@ std::string TargetLink::apply_params(
   return {};
 }
 
-std::string TargetLink::open(const app::Controller& ctl, const LinkSay& say) {
+std::string TargetLink::check_params() const {
+  if (!params_.loaded) return {};
+  const std::string why = check_init_params(params_.values);
+  return why.empty() ? why
+                     : "the firmware refused parameter file '" + opt_.params_path + "': " + why;
+}
+
+std::string TargetLink::bind(const app::Controller& ctl) {
   if (opt_.link.empty()) return {};
   HostLinkConfig lc;
   lc.addr = addr_;
@@ -98,14 +105,16 @@ std::string TargetLink::open(const app::Controller& ctl, const LinkSay& say) {
   lc.build_id = build_id();
   server_ = std::make_unique<HostLinkServer>();
   const std::string err = server_->open(std::move(lc), ctl);
-  if (!err.empty()) {
-    server_.reset();
-    return err;
-  }
+  if (!err.empty()) server_.reset();
+  return err;
+}
+
+void TargetLink::start(const app::Controller& ctl, const LinkSay& say) {
+  if (!server_) return;
+  server_->sync(ctl);
   say("info", "host link on " + addr_ + ":" + std::to_string(server_->port()) +
                   (key_.valid() ? "" : " (no --key: read-only)"));
   server_->start_thread();
-  return {};
 }
 
 void TargetLink::finish(double linger_s, const std::function<bool()>& stop) {

@@ -50,9 +50,15 @@ class TargetLink {
       const std::function<void(const app::CycleInput&, const app::CycleOutput&)>& each,
       const LinkSay& say);
 
-  // Binds the socket and starts the server thread. No-op without --link. Prints
-  // "host link on ADDR:PORT" (tests wait for that line).
-  std::string open(const app::Controller& ctl, const LinkSay& say);
+  // The firmware's check of every loaded parameter value; "" or the reason. Nothing applied.
+  std::string check_params() const;
+
+  // Binds the socket (no-op without --link), so that a port already taken refuses the run
+  // before any output is opened. Returns "" or why not.
+  std::string bind(const app::Controller& ctl);
+  // After the init frames: takes the controller's values, starts the server thread and prints
+  // "host link on ADDR:PORT" (tests wait for that line). No-op without --link.
+  void start(const app::Controller& ctl, const LinkSay& say);
 
   HostLinkServer* server() { return server_.get(); }
   bool has_key() const { return key_.valid(); }

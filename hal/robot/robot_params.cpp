@@ -47,6 +47,11 @@ std::string robot_param_store(const RobotDescription& r, core::ParamStore& store
          core::format_param_result(res, why, sizeof why);
 }
 
+std::string check_robot_params(const RobotDescription& r) {
+  const std::string why = check_init_params(robot_param_assignments(r));
+  return why.empty() ? why : "the firmware refused the robot description: " + why;
+}
+
 std::string apply_robot_params(const RobotDescription& r, app::Controller& ctl, app::CycleInput& in,
                                app::CycleOutput& out, const InitFrameFn& each) {
   const std::string why =

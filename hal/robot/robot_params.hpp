@@ -20,6 +20,9 @@ std::vector<core::ParamAssignment> robot_param_assignments(const RobotDescriptio
 // Returns "" or the firmware's reason for refusing one.
 std::string robot_param_store(const RobotDescription& r, core::ParamStore& store);
 
+// The firmware's check of every value the description sets; "" or the reason, nothing applied.
+std::string check_robot_params(const RobotDescription& r);
+
 // Applies the assignments that differ from the controller's values as commits of init frames
 // before the loop (all geometry parameters are non-live). `each` sees every init frame's input
 // and output, so a simulator records and logs them and its trace replays them. The built-in

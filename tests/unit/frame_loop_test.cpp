@@ -1,8 +1,12 @@
 // The one frame loop (hal/loop/frame_loop.hpp): what it asks of a World, what it records, when
 // it stops, and that nothing is opened when the start is refused.
 #include "hal/loop/frame_loop.hpp"
+#include "hal/robot/robot_description.hpp"
 
 #include <gtest/gtest.h>
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -151,6 +155,62 @@ TEST(FrameLoop, ARefusedStartOpensNoOutput) {
   EXPECT_TRUE(w.reads.empty());
   EXPECT_FALSE(exists(log));
   EXPECT_FALSE(exists(trace));
+}
+
+void write_file(const std::string& path, const std::string& text) {
+  std::ofstream f(path, std::ios::binary | std::ios::trunc);
+  f << text;
+}
+
+// A start that fails after the arguments were read (the link's port is taken, the robot file's
+// geometry is refused by the firmware) leaves an existing log exactly as it was.
+TEST(FrameLoop, AFailedStartLeavesAnExistingLogUntouched) {
+  const std::string log = temp_path("keep.hlog");
+  const std::string trace = temp_path("keep.trace");
+  write_file(log, "an earlier session's log");
+  write_file(trace, "an earlier session's trace");
+  {
+    const int taken = ::socket(AF_INET, SOCK_DGRAM, 0);
+    ASSERT_GE(taken, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ASSERT_EQ(::bind(taken, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
+    socklen_t len = sizeof a;
+    ASSERT_EQ(::getsockname(taken, reinterpret_cast<sockaddr*>(&a), &len), 0);
+    app::Controller ctl;
+    CountingWorld w(10);
+    LoopOptions o;
+    o.log_path = log;
+    o.trace_path = trace;
+    o.link.link = "127.0.0.1:" + std::to_string(ntohs(a.sin_port));
+    const LoopResult r = run_frames(ctl, w, o);
+    ::close(taken);
+    EXPECT_FALSE(r.started);
+    EXPECT_EQ(r.error_status, 1);
+    EXPECT_NE(r.error.find("cannot bind"), std::string::npos) << r.error;
+    EXPECT_TRUE(w.reads.empty());
+  }
+  {
+    RobotDescription robot = builtin_robot();
+    robot.lidar.x_m = 99.0;  // outside nav.lidar.x's range
+    app::Controller ctl;
+    CountingWorld w(10);
+    LoopOptions o;
+    o.log_path = log;
+    o.trace_path = trace;
+    o.robot = &robot;
+    const LoopResult r = run_frames(ctl, w, o);
+    EXPECT_FALSE(r.started);
+    EXPECT_EQ(r.error_status, 2);
+    EXPECT_NE(r.error.find("nav.lidar.x"), std::string::npos) << r.error;
+  }
+  const std::vector<char> kept = slurp(log);
+  EXPECT_EQ(std::string(kept.begin(), kept.end()), "an earlier session's log");
+  const std::vector<char> kept_trace = slurp(trace);
+  EXPECT_EQ(std::string(kept_trace.begin(), kept_trace.end()), "an earlier session's trace");
+  std::remove(log.c_str());
+  std::remove(trace.c_str());
 }
 
 TEST(FrameLoop, ReplayWorldGivesTheCommittedGoldenHash) {
