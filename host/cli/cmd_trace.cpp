@@ -3,9 +3,9 @@
 #include <memory>
 #include <string>
 
+#include "hal/loop/trace_file.hpp"
 #include "hal/posix/cli_args.hpp"
 #include "hal/replay/synthetic_input.hpp"
-#include "hal/loop/trace_file.hpp"
 #include "host/cli/commands.hpp"
 
 namespace harmoni::cli {

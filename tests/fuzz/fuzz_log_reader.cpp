@@ -1,6 +1,7 @@
 // libFuzzer target for the log decoder (firmware/core/log_reader.hpp): any bytes must decode
 // without a crash, an out-of-bounds read or a hang, up to the first damage. Build with clang:
-//   BUILD/bin/fuzz_log_reader -max_total_time=60 (built with the tests; toolchain/dev.sh test-extended)
+//   BUILD/bin/fuzz_log_reader -max_total_time=60 (built with the tests; toolchain/dev.sh
+//   test-extended)
 // The gtest suite (tests/host/log_mutation_test.cpp) drives the same entry point with a seeded
 // mutation loop in every build, so this code also runs under ASan without clang.
 #include <cstddef>

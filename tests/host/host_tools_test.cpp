@@ -22,8 +22,8 @@
 #include "firmware/core/crc32.hpp"
 #include "firmware/core/log_format.hpp"
 #include "firmware/nav/nav_types.hpp"
-#include "hal/posix/log_writer.hpp"
 #include "hal/loop/trace_file.hpp"
+#include "hal/posix/log_writer.hpp"
 #include "tests/host/e2e_util.hpp"
 
 namespace harmoni::e2e {

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "hal/replay/replay_runner.hpp"
 #include "hal/loop/trace_file.hpp"
+#include "hal/replay/replay_runner.hpp"
 #include "hal/sim/map_loader.hpp"
 #include "hal/sim/runner/sim_runner.hpp"
 #include "hal/sim/scenario.hpp"

@@ -4,8 +4,8 @@
 
 #include <memory>
 
-#include "hal/replay/synthetic_input.hpp"
 #include "hal/loop/trace_file.hpp"
+#include "hal/replay/synthetic_input.hpp"
 
 namespace harmoni::app {
 namespace {

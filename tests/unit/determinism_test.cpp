@@ -7,9 +7,9 @@
 #include <iterator>
 #include <string>
 
+#include "hal/loop/trace_file.hpp"
 #include "hal/replay/replay_runner.hpp"
 #include "hal/replay/synthetic_input.hpp"
-#include "hal/loop/trace_file.hpp"
 
 namespace harmoni {
 namespace {

@@ -1,10 +1,9 @@
 // The one frame loop (hal/loop/frame_loop.hpp): what it asks of a World, what it records, when
 // it stops, and that nothing is opened when the start is refused.
 #include "hal/loop/frame_loop.hpp"
-#include "hal/robot/robot_description.hpp"
 
-#include <gtest/gtest.h>
 #include <arpa/inet.h>
+#include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
@@ -18,10 +17,11 @@
 #include <vector>
 
 #include "firmware/app/controller.hpp"
+#include "hal/loop/trace_file.hpp"
 #include "hal/replay/replay_runner.hpp"
 #include "hal/replay/synthetic_input.hpp"
-#include "hal/loop/trace_file.hpp"
 #include "hal/replay/worlds.hpp"
+#include "hal/robot/robot_description.hpp"
 
 namespace harmoni::hal {
 namespace {
