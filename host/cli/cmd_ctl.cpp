@@ -104,20 +104,6 @@ std::string bad_value(const std::string& s, const std::string& name) {
   return "'" + s + "' is not a value for " + name + ": give a number, true or false";
 }
 
-std::string format_value(const core::ParamDef& d, double v) {
-  char b[64];
-  if (d.type == core::ParamType::Bool) return v != 0.0 ? "true" : "false";
-  if (d.type == core::ParamType::Int) {
-    std::snprintf(b, sizeof b, "%lld", static_cast<long long>(v));
-    return b;
-  }
-  std::snprintf(b, sizeof b, "%.15g", v);
-  if (std::strtod(b, nullptr) != v) std::snprintf(b, sizeof b, "%.17g", v);
-  // Keep a Float a Float when read back: 2 -> 2.0.
-  if (std::isfinite(v) && std::strpbrk(b, ".eE") == nullptr) std::strcat(b, ".0");
-  return b;
-}
-
 // A value as JSON: a bool, an integer or a number (a float that is not finite: null).
 Json json_value(const core::ParamDef& d, double v) {
   if (d.type == core::ParamType::Bool) return v != 0.0;
@@ -211,7 +197,7 @@ struct Ctl {
     std::printf("applied at frame %" PRIu64 ":", r.frame);
     for (const auto& a : items) {
       const core::ParamDef* d = core::find_param(a.id);
-      std::printf(" %s = %s", d->name, format_value(*d, a.value.value).c_str());
+      std::printf(" %s = %s", d->name, param_toml_value(*d, a.value.value).c_str());
     }
     std::printf("\n");
     if (!r.note.empty()) std::printf("%s\n", r.note.c_str());
@@ -242,8 +228,8 @@ struct Ctl {
       const double v = value_of(d);
       char range[64];
       std::snprintf(range, sizeof range, "[%g, %g]", d.min, d.max);
-      std::printf("%-34s %12s %12s  %-22s %-10s %s%s\n", d.name, format_value(d, v).c_str(),
-                  format_value(d, d.def).c_str(), range, d.unit, d.live ? "yes" : "no",
+      std::printf("%-34s %12s %12s  %-22s %-10s %s%s\n", d.name, param_toml_value(d, v).c_str(),
+                  param_toml_value(d, d.def).c_str(), range, d.unit, d.live ? "yes" : "no",
                   v != d.def ? "  *" : "");
     }
     return 0;
@@ -265,7 +251,7 @@ struct Ctl {
                   {"unit", d->unit},
                   {"live", d->live}});
     } else {
-      std::printf("%s = %s %s\n", d->name, format_value(*d, v).c_str(), d->unit);
+      std::printf("%s = %s %s\n", d->name, param_toml_value(*d, v).c_str(), d->unit);
     }
     return 0;
   }
@@ -309,8 +295,8 @@ struct Ctl {
                                {"target", json_value(*t.def, target)}});
       } else {
         std::printf("%-34s file %-12s target %s\n", t.def->name,
-                    format_value(*t.def, t.value.value).c_str(),
-                    format_value(*t.def, target).c_str());
+                    param_toml_value(*t.def, t.value.value).c_str(),
+                    param_toml_value(*t.def, target).c_str());
       }
       ++differ;
     }
