@@ -70,41 +70,41 @@ class CountingWorld : public World {
 };
 
 TEST(FrameLoop, AWorldWithoutMoreInputEndsTheRunBeforeAStep) {
-  app::Controller ctl;
+  auto ctl = std::make_unique<app::Controller>();  // too large for the stack
   CountingWorld w(5);
-  const LoopResult r = run_frames(ctl, w, LoopOptions{});
+  const LoopResult r = run_frames(*ctl, w, LoopOptions{});
   ASSERT_TRUE(r.started) << r.error;
   EXPECT_EQ(r.frames, 5u);
   EXPECT_EQ(w.reads, (std::vector<std::uint64_t>{0, 1, 2, 3, 4, 5}));
   EXPECT_EQ(w.writes, (std::vector<std::uint64_t>{0, 1, 2, 3, 4}));
-  EXPECT_EQ(ctl.frame(), 5u);
+  EXPECT_EQ(ctl->frame(), 5u);
   EXPECT_FALSE(r.stopped);
   EXPECT_FALSE(r.world_finished);
 }
 
 TEST(FrameLoop, StopsAtMaxFramesWhenTheWorldFinishesAndWhenStopIsAsked) {
   {
-    app::Controller ctl;
+    auto ctl = std::make_unique<app::Controller>();  // too large for the stack
     CountingWorld w(100);
     LoopOptions o;
     o.max_frames = 7;
-    EXPECT_EQ(run_frames(ctl, w, o).frames, 7u);
+    EXPECT_EQ(run_frames(*ctl, w, o).frames, 7u);
     EXPECT_EQ(w.writes.size(), 7u);
   }
   {
-    app::Controller ctl;
+    auto ctl = std::make_unique<app::Controller>();  // too large for the stack
     CountingWorld w(100, /*finish_after=*/3);
-    const LoopResult r = run_frames(ctl, w, LoopOptions{});
+    const LoopResult r = run_frames(*ctl, w, LoopOptions{});
     EXPECT_EQ(r.frames, 3u);
     EXPECT_TRUE(r.world_finished);
   }
   {
-    app::Controller ctl;
+    auto ctl = std::make_unique<app::Controller>();  // too large for the stack
     CountingWorld w(100);
     LoopOptions o;
     int polls = 0;
     o.stop = [&] { return ++polls > 4; };
-    const LoopResult r = run_frames(ctl, w, o);
+    const LoopResult r = run_frames(*ctl, w, o);
     EXPECT_EQ(r.frames, 4u);
     EXPECT_TRUE(r.stopped);
     EXPECT_EQ(w.reads.size(), 4u);  // the stop is seen before the world is asked
@@ -116,12 +116,12 @@ TEST(FrameLoop, TheRecordedTraceReplaysToTheSameLogByteForByte) {
   const std::string trace = temp_path("run.trace");
   const std::string replayed = temp_path("replayed.hlog");
   {
-    app::Controller ctl;
+    auto ctl = std::make_unique<app::Controller>();  // too large for the stack
     CountingWorld w(600);
     LoopOptions o;
     o.log_path = log;
     o.trace_path = trace;
-    const LoopResult r = run_frames(ctl, w, o);
+    const LoopResult r = run_frames(*ctl, w, o);
     ASSERT_TRUE(r.error.empty()) << r.error;
     EXPECT_EQ(r.log_dropped_frames, 0u);
   }
@@ -142,13 +142,13 @@ TEST(FrameLoop, TheRecordedTraceReplaysToTheSameLogByteForByte) {
 TEST(FrameLoop, ARefusedStartOpensNoOutput) {
   const std::string log = temp_path("refused.hlog");
   const std::string trace = temp_path("refused.trace");
-  app::Controller ctl;
+  auto ctl = std::make_unique<app::Controller>();  // too large for the stack
   CountingWorld w(10);
   LoopOptions o;
   o.log_path = log;
   o.trace_path = trace;
   o.link.link = "not-an-endpoint";
-  const LoopResult r = run_frames(ctl, w, o);
+  const LoopResult r = run_frames(*ctl, w, o);
   EXPECT_FALSE(r.started);
   EXPECT_EQ(r.error_status, 2);
   EXPECT_NE(r.error.find("--link"), std::string::npos) << r.error;
@@ -178,13 +178,13 @@ TEST(FrameLoop, AFailedStartLeavesAnExistingLogUntouched) {
     ASSERT_EQ(::bind(taken, reinterpret_cast<const sockaddr*>(&a), sizeof a), 0);
     socklen_t len = sizeof a;
     ASSERT_EQ(::getsockname(taken, reinterpret_cast<sockaddr*>(&a), &len), 0);
-    app::Controller ctl;
+    auto ctl = std::make_unique<app::Controller>();  // too large for the stack
     CountingWorld w(10);
     LoopOptions o;
     o.log_path = log;
     o.trace_path = trace;
     o.link.link = "127.0.0.1:" + std::to_string(ntohs(a.sin_port));
-    const LoopResult r = run_frames(ctl, w, o);
+    const LoopResult r = run_frames(*ctl, w, o);
     ::close(taken);
     EXPECT_FALSE(r.started);
     EXPECT_EQ(r.error_status, 1);
@@ -193,14 +193,14 @@ TEST(FrameLoop, AFailedStartLeavesAnExistingLogUntouched) {
   }
   {
     RobotDescription robot = builtin_robot();
-    robot.lidar.x_m = 99.0;  // outside nav.lidar.x's range
-    app::Controller ctl;
+    robot.lidar.x_m = 99.0;                          // outside nav.lidar.x's range
+    auto ctl = std::make_unique<app::Controller>();  // too large for the stack
     CountingWorld w(10);
     LoopOptions o;
     o.log_path = log;
     o.trace_path = trace;
     o.robot = &robot;
-    const LoopResult r = run_frames(ctl, w, o);
+    const LoopResult r = run_frames(*ctl, w, o);
     EXPECT_FALSE(r.started);
     EXPECT_EQ(r.error_status, 2);
     EXPECT_NE(r.error.find("nav.lidar.x"), std::string::npos) << r.error;
@@ -217,9 +217,9 @@ TEST(FrameLoop, ReplayWorldGivesTheCommittedGoldenHash) {
   Trace t;
   ASSERT_EQ(load_trace(std::string(HARMONI_SOURCE_DIR) + "/tests/data/synthetic_seed1.trace", t),
             "");
-  app::Controller ctl;
+  auto ctl = std::make_unique<app::Controller>();  // too large for the stack
   ReplayWorld w(t);
-  const LoopResult r = run_frames(ctl, w, LoopOptions{});
+  const LoopResult r = run_frames(*ctl, w, LoopOptions{});
   EXPECT_EQ(r.frames, t.frames.size());
   std::ifstream g(std::string(HARMONI_SOURCE_DIR) + "/tests/golden/synthetic_seed1.hash");
   std::string golden;
@@ -232,20 +232,20 @@ TEST(FrameLoop, RealTimePacingSamplesEveryWakeUpAndLogsThroughItsThread) {
   GTEST_SKIP() << "qemu-user 7.2 hangs when an aarch64 guest creates a thread";
 #endif
   const std::string log = temp_path("rt.hlog");
-  app::Controller ctl;
+  auto ctl = std::make_unique<app::Controller>();  // too large for the stack
   SyntheticWorld w(3);
   LoopOptions o;
   o.pacing = Pacing::kRealTime;
   o.fifo = false;
   o.max_frames = 50;
   o.log_path = log;
-  const LoopResult r = run_frames(ctl, w, o);
+  const LoopResult r = run_frames(*ctl, w, o);
   ASSERT_TRUE(r.error.empty()) << r.error;
   EXPECT_EQ(r.frames, 50u);
   EXPECT_EQ(r.latency.count(), 50u);
   // The executive's timing hook is set in real time: the control task's run time is measured.
-  EXPECT_EQ(ctl.executive().stats(0).runs, 50u);
-  EXPECT_GT(ctl.executive().stats(0).max_ns, 0u);
+  EXPECT_EQ(ctl->executive().stats(0).runs, 50u);
+  EXPECT_GT(ctl->executive().stats(0).max_ns, 0u);
   EXPECT_GT(slurp(log).size(), 100u);
   std::remove(log.c_str());
 }
