@@ -28,16 +28,11 @@ struct Outcome {
 
 // Runs `BIN ARGS` through the shell with stdout and stderr apart.
 Outcome run(const std::string& bin, const std::string& args) {
-  Outcome r;
   const std::string err_path = temp_dir() + "/cli_args_stderr.txt";
-  const std::string cmd = "timeout 60 " + bin + " " + args + " 2>" + err_path;
-  std::FILE* p = ::popen(cmd.c_str(), "r");
-  if (p == nullptr) return r;
-  char buf[4096];
-  std::size_t n = 0;
-  while ((n = std::fread(buf, 1, sizeof buf, p)) > 0) r.out.append(buf, n);
-  const int st = ::pclose(p);
-  r.rc = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  const RunResult res = run_shell("timeout 60 " + bin + " " + args + " 2>" + err_path);
+  Outcome r;
+  r.rc = res.rc;
+  r.out = res.out;
   r.err = read_text(err_path);
   return r;
 }

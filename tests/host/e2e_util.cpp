@@ -19,8 +19,11 @@
 namespace harmoni::e2e {
 
 RunResult run_cli(const std::string& args) {
+  return run_shell(std::string("timeout 30 ") + HARMONI_CLI_BIN + " " + args + " 2>&1");
+}
+
+RunResult run_shell(const std::string& cmd) {
   RunResult r;
-  const std::string cmd = std::string("timeout 30 ") + HARMONI_CLI_BIN + " " + args + " 2>&1";
   std::FILE* p = ::popen(cmd.c_str(), "r");
   if (p == nullptr) return r;
   char buf[4096];

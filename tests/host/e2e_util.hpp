@@ -17,6 +17,8 @@ struct RunResult {
 
 // Runs `harmoni ARGS` (a shell word list; paths in tests have no spaces).
 RunResult run_cli(const std::string& args);
+// Runs a shell command line; `out` is what it wrote to stdout.
+RunResult run_shell(const std::string& cmd);
 
 // A fresh directory for this test process.
 std::string temp_dir();
