@@ -146,8 +146,7 @@ void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutp
 }
 
 void Controller::enter_mode(Mode m, bool forced, const CycleInput& in) {
-  const arm::JointLimits lim =
-      arm::panda_limits_scaled(params_.get(ParamId::kArmDropSpeedFraction));
+  const arm::JointLimits& lim = drop_cfg_.limits;  // the same scaled limits as the drop
   traj_frame_ = 0;
   switch (m) {
     case Mode::Align:
@@ -160,7 +159,7 @@ void Controller::enter_mode(Mode m, bool forced, const CycleInput& in) {
       break;
     case Mode::Drop:
       lra_lock_q_ = in.lra.q_rad;
-      drop_.start(in.fra.q_rad, drop_config());
+      drop_.start(in.fra.q_rad, drop_cfg_);
       break;
     case Mode::Return:
       lra_traj_.plan(in.lra.q_rad, modes::kLraHome_rad, lim);
@@ -266,7 +265,7 @@ void Controller::fra_torque(const CycleInput& in, Vec7& tau) {
       // bin.
       arm::JointVector q_d{};
       arm::JointVector dq_d{};
-      if (drop_.step(drop_config(), q_d, dq_d)) gripper_closed_ = false;
+      if (drop_.step(drop_cfg_, q_d, dq_d)) gripper_closed_ = false;
       tau = arm::joint_impedance(q, dq, arm::to_vec7(q_d), arm::to_vec7(dq_d), kp, kd);
       break;
     }

@@ -170,6 +170,7 @@ void Controller::refresh_configs() {
   nav_map_cfg_ = modes::nav_mapping_config_from_params(params_);
   cue_cfg_ = modes::haptic_cue_config_from_params(params_);
   ns_damping_ = arm::nullspace_damping_from_params(params_);
+  drop_cfg_ = drop_config();
   config_changes_ = params_.change_count();
 }
 

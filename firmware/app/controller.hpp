@@ -115,6 +115,7 @@ class Controller {
   // The modules' configurations from the parameter table, rebuilt together by refresh_configs()
   // whenever the parameters change (the planner's waits until it is idle: run_nav_plan).
   modes::ModeConfig mode_cfg_;
+  arm::DropConfig drop_cfg_;  // the drop's poses and limits, and ALIGN/RETURN's limits
   modes::NavMappingConfig nav_map_cfg_;
   modes::HapticCueConfig cue_cfg_;
   arm::NullspaceDamping ns_damping_;
