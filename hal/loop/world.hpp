@@ -8,6 +8,7 @@
 // (hal/sim/runner/sim_world.hpp); the robot backend of the real devices is the fourth.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "firmware/app/controller.hpp"
 #include "firmware/app/cycle_io.hpp"
@@ -15,6 +16,19 @@
 #include "hal/socketcan/socketcan_bus.hpp"
 
 namespace harmoni::hal {
+
+// The real devices a world drives (the robot backend's arms and Hand), for `harmoni ctl status`
+// and `harmoni ctl recover`. Both are called from the host link's thread, never from the loop's,
+// and must be thread-safe.
+class Devices {
+ public:
+  virtual ~Devices() = default;
+  // One line per device: "follower: stopped: <libfranka's text>; current_errors: joint_reflex".
+  virtual std::vector<std::string> status_lines() const = 0;
+  // Restarts what stopped (automaticErrorRecovery, a new control loop). The link calls it only
+  // for an authenticated request while everything is still. Returns "" or why not.
+  virtual std::string recover() = 0;
+};
 
 class World {
  public:
@@ -43,6 +57,9 @@ class World {
 
   // The SocketCAN driver's counters when the world has a real bus, for `harmoni ctl status`.
   virtual const CanStats* bus_stats() const { return nullptr; }
+
+  // The real devices behind the world, if any (status lines and recovery for the host link).
+  virtual Devices* devices() { return nullptr; }
 };
 
 }  // namespace harmoni::hal
