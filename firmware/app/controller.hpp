@@ -46,6 +46,7 @@ class Controller {
   const core::ParamStore& params() const { return params_; }
   std::uint64_t frame() const { return exec_.frame(); }
   modes::Mode mode() const { return modes_.mode(); }
+  std::uint32_t fault_flags() const { return fault_flags_; }  // FaultFlag bits
   const base::BaseStatus& base_status() const { return base_.status(); }
   const base::DecodeCounters& base_rx_counters() const { return base_.rx_counters(); }
   const nav::NavPlanner& planner() const { return planner_; }

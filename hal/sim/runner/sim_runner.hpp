@@ -11,6 +11,7 @@
 #include "hal/posix/link_setup.hpp"
 #include "hal/robot/robot_description.hpp"
 #include "hal/sim/mujoco/scene_mjcf.hpp"
+#include "hal/sim/room.hpp"
 #include "hal/sim/scenario.hpp"
 
 namespace harmoni::hal {
@@ -80,16 +81,6 @@ inline std::size_t deviation_lag_samples(std::int64_t lookahead_steps, double ou
   const double samples = static_cast<double>(lookahead_steps) * output_dt_s / 0.010;
   return samples > 0.0 ? static_cast<std::size_t>(samples + 0.5) : 0;
 }
-
-// The scenario's map as the planner gets it: its map_server map, or the walls and the known
-// boxes rasterised. Returns "" or what was wrong.
-std::string scenario_map(const Scenario& sc, nav::OccupancyGrid& grid);
-// Writes a grid as a ROS map_server map: FILE.yaml and the PGM beside it. Returns "" or why not.
-std::string write_ros_map(const nav::OccupancyGrid& grid, const std::string& yaml_path);
-
-// The pre-grasp base pose for a scenario: the object 0.32 m in front of the FRA's base.
-void pregrasp_pose(const Scenario& sc, double& x_m, double& y_m, double& yaw_rad,
-                   const RobotDescription& robot = builtin_robot());
 
 // The MuJoCo scene of a scenario with this robot: FRA mount, deck, bin, chassis, camera.
 sim::SceneConfig scene_for(const Scenario& sc, const RobotDescription& robot);
