@@ -32,8 +32,8 @@ class SensorSource {
 class OperatorStation {
  public:
   virtual ~OperatorStation() = default;
-  virtual std::uint8_t keys(std::uint64_t frame) = 0;   // executive side, wait-free
-  virtual void show(const app::CycleOutput& out) = 0;   // executive side, wait-free
+  virtual std::uint8_t keys(std::uint64_t frame) = 0;  // executive side, wait-free
+  virtual void show(const app::CycleOutput& out) = 0;  // executive side, wait-free
 };
 
 }  // namespace harmoni::hal
