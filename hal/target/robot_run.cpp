@@ -1,6 +1,13 @@
 #include "hal/target/robot_run.hpp"
 
+#include <algorithm>
+#include <chrono>
 #include <cinttypes>
+#include <condition_variable>
+#include <cstdlib>
+#include <mutex>
+#include <thread>
+#include <vector>
 #include <memory>
 
 #include "firmware/app/controller.hpp"
@@ -11,7 +18,8 @@
 #include "hal/sim/scenario.hpp"
 #include "hal/target/target_world.hpp"
 #if HARMONI_HIL_BENCH
-#include "hal/sim/bench/sim_bench.hpp"
+#include "franka_standin/bench.h"
+#include "hal/sim/bench/sim_bench_set.hpp"
 #endif
 
 namespace harmoni::hal {
@@ -71,6 +79,95 @@ void print_ages(std::FILE* out, const char* what, const AgeHistogram& h) {
                static_cast<double>(h.max_ns()) / 1e3, h.count());
 }
 
+void print_loss(std::FILE* out, const char* arm, const StateLoss& l) {
+  if (!l.seen) return;
+  std::fprintf(out, "%s state lost: last good state at frame %" PRIu64 ", lost at %" PRIu64, arm,
+               l.last_good_frame, l.lost_frame);
+  if (l.base_zero) {
+    std::fprintf(out, ", base command zero at %" PRIu64 " (%" PRIu64 " ms after the last good state)\n",
+                 l.base_zero_frame, l.base_zero_frame - l.last_good_frame);
+  } else {
+    std::fprintf(out, ", the base command never went to zero\n");
+  }
+}
+
+#if HARMONI_HIL_BENCH
+// Faults for the hardware-in-the-loop runs, from HARMONI_HIL_FAULTS: a comma-separated list of
+// ARM-reflex@S or ARM-network@S (ARM leader or follower, S seconds after the loop starts): that
+// arm's FCI loop then ends with a ControlException (joint_reflex) or a NetworkException, as a
+// real arm's would. The stand-in's fault injection, never in a build on the real libfranka.
+class HilFaults {
+ public:
+  std::string parse(const char* spec, const RobotDescription& robot) {
+    if (spec == nullptr || *spec == '\0') return {};
+    std::string s = spec;
+    std::size_t pos = 0;
+    while (pos <= s.size()) {
+      const std::size_t comma = std::min(s.find(',', pos), s.size());
+      const std::string item = s.substr(pos, comma - pos);
+      const std::size_t at = item.find('@');
+      const std::size_t dash = item.find('-');
+      Fault f;
+      char* end = nullptr;
+      if (at != std::string::npos && dash != std::string::npos && dash < at) {
+        const std::string arm = item.substr(0, dash);
+        f.kind = item.substr(dash + 1, at - dash - 1);
+        f.at_s = std::strtod(item.c_str() + at + 1, &end);
+        f.address = arm == "leader"     ? robot.devices.leader_fci
+                    : arm == "follower" ? robot.devices.follower_fci
+                                        : "";
+      }
+      if (f.address.empty() || (f.kind != "reflex" && f.kind != "network") || end == nullptr ||
+          *end != '\0' || !(f.at_s >= 0.0 && f.at_s < 1e5)) {
+        return "HARMONI_HIL_FAULTS: '" + item +
+               "' is not ARM-reflex@S or ARM-network@S (ARM leader or follower, S seconds)";
+      }
+      faults_.push_back(f);
+      pos = comma + 1;
+    }
+    return {};
+  }
+  void start() {
+    if (faults_.empty()) return;
+    thread_ = std::thread([this] {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (const Fault& f : faults_) {
+        std::unique_lock<std::mutex> lk(m_);
+        if (cv_.wait_until(lk, t0 + std::chrono::duration<double>(f.at_s), [this] { return stop_; }))
+          return;
+        if (f.kind == "reflex") {
+          franka_standin::inject_control_exception(
+              f.address, "libfranka: Move command aborted: motion aborted by reflex! [\"joint_reflex\"]",
+              "joint_reflex");
+        } else {
+          franka_standin::inject_network_exception(f.address, "libfranka: UDP receive: Timeout");
+        }
+      }
+    });
+  }
+  void stop() {
+    {
+      std::lock_guard<std::mutex> lk(m_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    if (thread_.joinable()) thread_.join();
+  }
+  ~HilFaults() { stop(); }
+
+ private:
+  struct Fault {
+    std::string address, kind;
+    double at_s = 0.0;
+  };
+  std::vector<Fault> faults_;
+  std::thread thread_;
+  std::mutex m_;
+  std::condition_variable cv_;
+  bool stop_ = false;
+};
+#endif
+
 }  // namespace
 
 int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
@@ -95,11 +192,17 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
 #if HARMONI_HIL_BENCH
   // The libfranka stand-in's arms: the MuJoCo bench with the simulated operator on the leader.
   std::string bench_err;
-  std::unique_ptr<SimBenchSet> bench = make_sim_bench(sc, robot, opt.seed, bench_err);
+  std::unique_ptr<SimBenchSet> bench =
+      make_sim_bench(sc, robot, SimCondition::kHaptic, opt.seed, bench_err);
   if (!bench) return fail(1, "the simulated bench: " + bench_err);
   parts.sensors = bench->sensors.get();
   parts.station = bench->station.get();
-  parts.finished = [b = bench.get()] { return b->task_done(); };
+  franka_standin::install_bench(bench->bench);
+  parts.finished = [b = bench.get()] { return b->bench->task().completed; };
+  HilFaults faults;
+  if (std::string e = faults.parse(std::getenv("HARMONI_HIL_FAULTS"), robot); !e.empty()) {
+    return fail(2, e);
+  }
   std::fprintf(out,
                "harmoni-fw: libfranka stand-in: both arms and the Hand are the MuJoCo bench "
                "(hardware in the loop)\n");
@@ -146,7 +249,13 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
   lo.say = print_say("harmoni-fw", out);
   lo.linger_s = opt.linger_s;
   lo.stop = opt.stop;
+#if HARMONI_HIL_BENCH
+  faults.start();
+#endif
   const LoopResult r = run_frames(*ctl, world, lo);
+#if HARMONI_HIL_BENCH
+  faults.stop();
+#endif
   hand.stop();
   follower.stop();
   leader.stop();
@@ -167,6 +276,8 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
                "fresh states: leader %" PRIu64 "  follower %" PRIu64 "  non-finite: leader %" PRIu64
                "  follower %" PRIu64 "\n",
                t.leader_fresh, t.follower_fresh, t.leader_nonfinite, t.follower_nonfinite);
+  print_loss(out, "leader", t.leader_loss);
+  print_loss(out, "follower", t.follower_loss);
   for (const std::string& s : world.status_lines()) std::fprintf(out, "%s\n", s.c_str());
   const std::uint32_t faults = ctl->fault_flags();
   char fbuf[200];
@@ -175,10 +286,17 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
   if (!r.link_counters.empty()) std::fprintf(out, "%s\n", r.link_counters.c_str());
   int status = 0;
 #if HARMONI_HIL_BENCH
-  std::fprintf(out, "task %s  collisions %" PRIu64 "  min obstacle distance %.3f m\n",
-               bench->task_done() ? "completed" : "not completed", bench->collisions(),
-               bench->min_clearance_m());
-  if (!bench->task_done() && !r.stopped && lo.max_frames == 0) status = 1;
+  const auto task = bench->bench->task();
+  std::fprintf(out,
+               "task %s  collisions %" PRIu64 " (base %" PRIu64 ", arms %" PRIu64
+               ")  min obstacle distance %.3f m  physics steps %" PRIu64 " (late %" PRIu64
+               ", resyncs %" PRIu64 ")%s\n",
+               task.completed ? "completed" : "not completed",
+               task.base_collisions + task.arm_collisions, task.base_collisions,
+               task.arm_collisions, task.min_clearance_m, task.steps, task.late_steps,
+               task.resyncs, task.unstable ? "  MuJoCo unstable" : "");
+  if (!task.completed && !r.stopped && lo.max_frames == 0) status = 1;
+  franka_standin::install_bench(nullptr);
 #endif
   if (!r.error.empty()) return fail(1, r.error);
   return status;

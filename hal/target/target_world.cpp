@@ -51,7 +51,8 @@ std::string TargetWorld::init(app::Controller& ctl, TraceInit& init) {
   return {};
 }
 
-void TargetWorld::read_arm(FrankaArm& arm, ArmTrack& t, std::uint64_t now_ns, AgeHistogram& ages,
+void TargetWorld::read_arm(FrankaArm& arm, ArmTrack& t, std::uint64_t frame,
+                           std::uint64_t now_ns, AgeHistogram& ages,
                            std::uint64_t& fresh, std::uint64_t& nonfinite, app::ArmState& out) {
   // The core reads the state every frame, fresh or not: between fresh states it gets the last
   // good one again, marked stale.
@@ -69,6 +70,7 @@ void TargetWorld::read_arm(FrankaArm& arm, ArmTrack& t, std::uint64_t now_ns, Ag
     return;
   }
   t.last_good = s.state;
+  t.last_good_frame = frame;
   out = s.state;
   out.fresh = true;
   ++fresh;
@@ -76,9 +78,9 @@ void TargetWorld::read_arm(FrankaArm& arm, ArmTrack& t, std::uint64_t now_ns, Ag
 
 bool TargetWorld::read(std::uint64_t frame, app::CycleInput& in) {
   const std::uint64_t now = monotonic_ns();
-  read_arm(*parts_.leader, lra_, now, timing_.leader_age, timing_.leader_fresh,
+  read_arm(*parts_.leader, lra_, frame, now, timing_.leader_age, timing_.leader_fresh,
            timing_.leader_nonfinite, in.lra);
-  read_arm(*parts_.follower, fra_, now, timing_.follower_age, timing_.follower_fresh,
+  read_arm(*parts_.follower, fra_, frame, now, timing_.follower_age, timing_.follower_fresh,
            timing_.follower_nonfinite, in.fra);
   if (parts_.hand != nullptr) {
     HandSample h;
@@ -102,10 +104,24 @@ bool TargetWorld::read(std::uint64_t frame, app::CycleInput& in) {
 
 void TargetWorld::write(std::uint64_t frame, const app::CycleInput& in, const app::CycleOutput& out,
                         const app::Controller& ctl) {
-  (void)frame;
   (void)in;
   (void)ctl;
   const std::uint64_t now = monotonic_ns();
+  const app::Telemetry& t = out.telemetry;
+  const bool base_zero = t.v_x_cmd_mps == 0.0 && t.v_gamma_cmd_radps == 0.0;
+  auto watch = [&](StateLoss& loss, const ArmTrack& arm, std::uint32_t lost_bit) {
+    if (!loss.seen && (t.fault_flags & lost_bit) != 0) {
+      loss.seen = true;
+      loss.last_good_frame = arm.last_good_frame;
+      loss.lost_frame = frame;
+    }
+    if (loss.seen && !loss.base_zero && base_zero) {
+      loss.base_zero = true;
+      loss.base_zero_frame = frame;
+    }
+  };
+  watch(timing_.leader_loss, lra_, app::kFaultLraStateLost);
+  watch(timing_.follower_loss, fra_, app::kFaultFraStateLost);
   parts_.leader->command(out.tau_lra_Nm, now);
   parts_.follower->command(out.tau_fra_Nm, now);
   if (parts_.hand != nullptr) {

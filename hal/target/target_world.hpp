@@ -35,11 +35,20 @@ struct TargetParts {
   std::function<void(const std::string&)> on_message;  // the Hand's results, from write()
 };
 
+// The first loss of one arm's state in a run: the frame of its last good state, the frame the
+// core declared it lost, and the first frame after that with a zero base command.
+struct StateLoss {
+  bool seen = false;
+  bool base_zero = false;
+  std::uint64_t last_good_frame = 0, lost_frame = 0, base_zero_frame = 0;
+};
+
 struct TargetTiming {
   AgeHistogram leader_age, follower_age;  // age of the newest state when the executive read it
   AgeHistogram hand_age;
   std::uint64_t leader_fresh = 0, follower_fresh = 0;  // frames with a new state
   std::uint64_t leader_nonfinite = 0, follower_nonfinite = 0;
+  StateLoss leader_loss, follower_loss;
 };
 
 class TargetWorld : public World, public Devices {
@@ -62,9 +71,11 @@ class TargetWorld : public World, public Devices {
  private:
   struct ArmTrack {
     std::uint64_t last_seq = 0;
+    std::uint64_t last_good_frame = 0;
     app::ArmState last_good;
   };
-  void read_arm(FrankaArm& arm, ArmTrack& t, std::uint64_t now_ns, AgeHistogram& ages,
+  void read_arm(FrankaArm& arm, ArmTrack& t, std::uint64_t frame, std::uint64_t now_ns,
+                AgeHistogram& ages,
                 std::uint64_t& fresh, std::uint64_t& nonfinite, app::ArmState& out);
 
   TargetParts parts_;
