@@ -26,7 +26,16 @@ RobotDescription make_builtin() {
   r.camera = {0.05, 0.0, 0.0, 920.0, 920.0, 640.0, 360.0, 1280, 720};
   r.bin = {0.422, 0.33};
   r.marker = {7, 0.03};
-  r.devices = {"172.16.0.2", "172.16.1.2", "can0", "/dev/ttyUSB0", {"/dev/video0"}};
+  // Franka's examples' collision thresholds (lower = upper: contact and reflex at once).
+  r.franka.cutoff_hz = 100.0;
+  r.franka.lower_torque_Nm = {20.0, 20.0, 18.0, 18.0, 16.0, 14.0, 12.0};
+  r.franka.upper_torque_Nm = r.franka.lower_torque_Nm;
+  r.franka.lower_force_N = {20.0, 20.0, 20.0, 25.0, 25.0, 25.0};
+  r.franka.upper_force_N = r.franka.lower_force_N;
+  r.franka.rt_priority = 80;
+  r.franka.command_timeout_ms = 5;
+  r.hand = {0.1, 40.0, 0.01, 0.04};
+  r.devices = {"172.16.0.2", "172.16.1.2", "can0", 500000, "/dev/ttyUSB0", {"/dev/video0"}};
   return r;
 }
 
@@ -85,6 +94,14 @@ bool is_interface(const std::string& s) {
 
 bool is_device(const std::string& s) { return s.size() > 5 && s.compare(0, 5, "/dev/") == 0; }
 
+template <std::size_t N>
+bool lower_le_upper(const std::array<double, N>& lower, const std::array<double, N>& upper) {
+  for (std::size_t i = 0; i < N; ++i) {
+    if (lower[i] > upper[i]) return false;
+  }
+  return true;
+}
+
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
@@ -141,6 +158,23 @@ class Reader {
           out.push_back(s->get());
         }
         *f.list(r) = std::move(out);
+        return true;
+      }
+      case K::kJoints:
+      case K::kCartesian: {
+        const auto* a = n->as_array();
+        if (a == nullptr || a->size() != robot_field_length(f)) return fail(line, bad);
+        double* out = f.number(r);
+        for (std::size_t i = 0; i < a->size(); ++i) {
+          const toml::node& e = *a->get(i);
+          const double v = e.is_number() ? e.value<double>().value_or(NAN) : NAN;
+          if (!std::isfinite(v) || v < lo || v > hi) {
+            return fail(static_cast<int>(e.source().begin.line),
+                        name + "[" + std::to_string(i + 1) + "]: " + robot_field_expectation(f) +
+                            ", got " + shown(e));
+          }
+          out[i] = v;
+        }
         return true;
       }
     }
@@ -243,6 +277,14 @@ RobotLoad parse_robot(const std::string& text, const std::string& source) {
         "would lie wholly behind the rear axle)";
   } else if (r.camera.cx_px > r.camera.width_px || r.camera.cy_px > r.camera.height_px) {
     cross = "camera.cx_px and camera.cy_px must lie inside the image (width_px x height_px)";
+  } else if (!lower_le_upper(r.franka.lower_torque_Nm, r.franka.upper_torque_Nm)) {
+    cross =
+        "franka.lower_torque_Nm must not exceed franka.upper_torque_Nm for any joint (the "
+        "contact flag comes before the collision reflex)";
+  } else if (!lower_le_upper(r.franka.lower_force_N, r.franka.upper_force_N)) {
+    cross =
+        "franka.lower_force_N must not exceed franka.upper_force_N for any axis (the contact "
+        "flag comes before the collision reflex)";
   }
   if (cross != nullptr) {
     rd.fail(0, cross);
@@ -287,6 +329,10 @@ std::vector<std::string> robot_differences(const RobotDescription& a, const Robo
         break;
       case K::kDeviceList:
         same = *f.list(x) == *f.list(y);
+        break;
+      case K::kJoints:
+      case K::kCartesian:
+        same = std::equal(f.number(x), f.number(x) + robot_field_length(f), f.number(y));
         break;
     }
     if (!same) out.push_back(std::string(f.section) + "." + f.key);

@@ -8,6 +8,7 @@
 //
 // Frames: the base frame has its origin at the rear-axle midpoint on the floor, x forward, y
 // left, z up (as firmware/nav's footprint). The FRA flange frame is Franka's panda_link8.
+#include <array>
 #include <string>
 #include <vector>
 
@@ -41,9 +42,22 @@ struct RobotDescription {
     int id = 0;
     double size_m = 0.0;
   } marker;
-  struct Devices {  // validated, not used yet (harmoni-fw's robot backend reads them)
+  struct Franka {            // what the FCI adapter (hal/franka) sets on both arms
+    double cutoff_hz = 0.0;  // libfranka's low-pass filter on the commanded torques
+    // setCollisionBehavior: between lower and upper the contact flag, above upper the reflex.
+    std::array<double, 7> lower_torque_Nm{}, upper_torque_Nm{};  // per joint
+    std::array<double, 6> lower_force_N{}, upper_force_N{};      // x y z (N), R P Y (Nm)
+    int rt_priority = 0;         // the FCI threads' SCHED_FIFO priority
+    int command_timeout_ms = 0;  // an older torque command is not applied
+  } franka;
+  struct Hand {  // the Franka Hand on the follower
+    double speed_mps = 0.0, force_N = 0.0;
+    double epsilon_inner_m = 0.0, epsilon_outer_m = 0.0;  // grasp tolerance
+  } hand;
+  struct Devices {                         // harmoni-fw --check and the robot backend read them
     std::string leader_fci, follower_fci;  // IPv4 addresses of the two Panda controllers
     std::string can;                       // SocketCAN interface of the Hunter
+    int can_bitrate = 0;                   // its bit rate (the Hunter's is 500 kbit/s)
     std::string lidar_serial;              // the lidar's serial port
     std::vector<std::string> cameras;      // camera devices, the eye-in-hand camera first
   } devices;

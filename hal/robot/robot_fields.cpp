@@ -42,9 +42,21 @@ const RobotField kFields[] = {
     {"bin", "y_m", K::kNumber, 0, -1.0, 1.0, "m", [](RobotDescription& r) { return &r.bin.y_m; }, nullptr, nullptr, nullptr},
     {"marker", "id", K::kInteger, P(ParamId::kModesMarkerId), 0, 0, "", nullptr, [](RobotDescription& r) { return &r.marker.id; }, nullptr, nullptr},
     {"marker", "size_m", K::kNumber, 0, 0.005, 1.0, "m", [](RobotDescription& r) { return &r.marker.size_m; }, nullptr, nullptr, nullptr},
+    {"franka", "cutoff_hz", K::kNumber, 0, 10.0, 1000.0, "Hz", [](RobotDescription& r) { return &r.franka.cutoff_hz; }, nullptr, nullptr, nullptr},
+    {"franka", "lower_torque_Nm", K::kJoints, 0, 1.0, 200.0, "Nm", [](RobotDescription& r) { return r.franka.lower_torque_Nm.data(); }, nullptr, nullptr, nullptr},
+    {"franka", "upper_torque_Nm", K::kJoints, 0, 1.0, 200.0, "Nm", [](RobotDescription& r) { return r.franka.upper_torque_Nm.data(); }, nullptr, nullptr, nullptr},
+    {"franka", "lower_force_N", K::kCartesian, 0, 1.0, 200.0, "N (Nm for R P Y)", [](RobotDescription& r) { return r.franka.lower_force_N.data(); }, nullptr, nullptr, nullptr},
+    {"franka", "upper_force_N", K::kCartesian, 0, 1.0, 200.0, "N (Nm for R P Y)", [](RobotDescription& r) { return r.franka.upper_force_N.data(); }, nullptr, nullptr, nullptr},
+    {"franka", "rt_priority", K::kInteger, 0, 1, 99, "", nullptr, [](RobotDescription& r) { return &r.franka.rt_priority; }, nullptr, nullptr},
+    {"franka", "command_timeout_ms", K::kInteger, 0, 1, 100, "ms", nullptr, [](RobotDescription& r) { return &r.franka.command_timeout_ms; }, nullptr, nullptr},
+    {"hand", "speed_mps", K::kNumber, 0, 0.001, 0.1, "m/s", [](RobotDescription& r) { return &r.hand.speed_mps; }, nullptr, nullptr, nullptr},
+    {"hand", "force_N", K::kNumber, 0, 1.0, 70.0, "N", [](RobotDescription& r) { return &r.hand.force_N; }, nullptr, nullptr, nullptr},
+    {"hand", "epsilon_inner_m", K::kNumber, 0, 0.0, 0.08, "m", [](RobotDescription& r) { return &r.hand.epsilon_inner_m; }, nullptr, nullptr, nullptr},
+    {"hand", "epsilon_outer_m", K::kNumber, 0, 0.0, 0.08, "m", [](RobotDescription& r) { return &r.hand.epsilon_outer_m; }, nullptr, nullptr, nullptr},
     {"devices", "leader_fci", K::kIpv4, 0, 0, 0, "", nullptr, nullptr, [](RobotDescription& r) { return &r.devices.leader_fci; }, nullptr},
     {"devices", "follower_fci", K::kIpv4, 0, 0, 0, "", nullptr, nullptr, [](RobotDescription& r) { return &r.devices.follower_fci; }, nullptr},
     {"devices", "can", K::kInterface, 0, 0, 0, "", nullptr, nullptr, [](RobotDescription& r) { return &r.devices.can; }, nullptr},
+    {"devices", "can_bitrate", K::kInteger, 0, 10000, 1000000, "bit/s", nullptr, [](RobotDescription& r) { return &r.devices.can_bitrate; }, nullptr, nullptr},
     {"devices", "lidar_serial", K::kDevicePath, 0, 0, 0, "", nullptr, nullptr, [](RobotDescription& r) { return &r.devices.lidar_serial; }, nullptr},
     {"devices", "cameras", K::kDeviceList, 0, 0, 0, "", nullptr, nullptr, nullptr, [](RobotDescription& r) { return &r.devices.cameras; }},
 };
@@ -64,6 +76,10 @@ std::string decimal(double v) {
 const RobotField* robot_fields(std::size_t& count) {
   count = sizeof kFields / sizeof kFields[0];
   return kFields;
+}
+
+std::size_t robot_field_length(const RobotField& f) {
+  return f.kind == K::kJoints ? 7 : f.kind == K::kCartesian ? 6 : 1;
 }
 
 void robot_field_range(const RobotField& f, double& min, double& max) {
@@ -95,6 +111,12 @@ std::string robot_field_expectation(const RobotField& f) {
       return "expected a device path under /dev/, such as \"/dev/ttyUSB0\"";
     case K::kDeviceList:
       return "expected an array of 1 to 4 device paths under /dev/, such as [\"/dev/video0\"]";
+    case K::kJoints:
+      return "expected an array of 7 numbers (joints 1 to 7), each in [" + decimal(lo) + ", " +
+             decimal(hi) + "]" + unit;
+    case K::kCartesian:
+      return "expected an array of 6 numbers (x y z R P Y), each in [" + decimal(lo) + ", " +
+             decimal(hi) + "]" + unit;
   }
   return "?";
 }

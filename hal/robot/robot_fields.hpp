@@ -18,6 +18,8 @@ enum class RobotFieldKind : std::uint8_t {
   kInterface,   // a string holding a network interface name
   kDevicePath,  // a string holding a path under /dev/
   kDeviceList,  // an array of 1 to 4 such paths
+  kJoints,      // an array of 7 numbers (joints 1 to 7), each finite and in [min, max]
+  kCartesian,   // an array of 6 numbers (x y z R P Y), each finite and in [min, max]
 };
 
 struct RobotField {
@@ -29,13 +31,15 @@ struct RobotField {
   std::uint16_t param_id;
   double min, max;
   const char* unit;
-  double* (*number)(RobotDescription&);                  // kNumber
+  double* (*number)(RobotDescription&);                  // kNumber; an array kind's first
   int* (*integer)(RobotDescription&);                    // kInteger
   std::string* (*text)(RobotDescription&);               // kIpv4, kInterface, kDevicePath
   std::vector<std::string>* (*list)(RobotDescription&);  // kDeviceList
 };
 
 const RobotField* robot_fields(std::size_t& count);
+// How many numbers an array kind holds (7, 6), else 1.
+std::size_t robot_field_length(const RobotField& f);
 // The field's range (the parameter's when it has one).
 void robot_field_range(const RobotField& f, double& min, double& max);
 // "expected a number in [-1.0, 1.5] m" and the like.

@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -56,11 +57,15 @@ TEST(RobotFile, ShippedFileIsTheBuiltInDescriptionFieldByField) {
 TEST(RobotFile, DifferencesNameEveryChangedField) {
   RobotDescription b = builtin_robot();
   b.lidar.x_m = 0.40;
+  b.franka.upper_force_N[5] = 30.0;
+  b.hand.epsilon_inner_m = 0.02;
   b.devices.cameras.push_back("/dev/video2");
   const auto d = robot_differences(builtin_robot(), b);
-  ASSERT_EQ(d.size(), 2u);
+  ASSERT_EQ(d.size(), 4u);
   EXPECT_EQ(d[0], "lidar.x_m");
-  EXPECT_EQ(d[1], "devices.cameras");
+  EXPECT_EQ(d[1], "franka.upper_force_N");
+  EXPECT_EQ(d[2], "hand.epsilon_inner_m");
+  EXPECT_EQ(d[3], "devices.cameras");
 }
 
 TEST(RobotFile, EveryFieldIsRequired) {
@@ -160,6 +165,82 @@ TEST(RobotFile, FactsThatOnlyMakeSenseTogether) {
   EXPECT_NE(r.error.find("base.footprint_rear_m must be less than base.footprint_length_m"),
             std::string::npos)
       << r.error;
+}
+
+TEST(RobotFile, FrankaArraysNeedTheirLengthAndEveryEntryInRange) {
+  RobotLoad r = parse_robot(with_line("lower_torque_Nm", "lower_torque_Nm = [20.0, 20.0]"), "f");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find(": franka.lower_torque_Nm: expected an array of 7 numbers (joints 1 to "
+                         "7), each in [1.0, 200.0] Nm, got an array"),
+            std::string::npos)
+      << r.error;
+  int line = 0;
+  r = parse_robot(
+      with_line("upper_force_N", "upper_force_N = [20.0, 20.0, 20.0, 25.0, 25.0, inf]", &line),
+      "f");
+  ASSERT_FALSE(r.ok);
+  EXPECT_EQ(r.error, "f:" + std::to_string(line) +
+                         ": franka.upper_force_N[6]: expected an array of 6 numbers (x y z R P Y), "
+                         "each in [1.0, 200.0] N (Nm for R P Y), got inf");
+  r = parse_robot(with_line("lower_force_N", "lower_force_N = [20, 20, 20, 25, 25, \"25\"]"), "f");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("franka.lower_force_N[6]: "), std::string::npos) << r.error;
+  // Integers are numbers here too.
+  r = parse_robot(with_line("upper_torque_Nm", "upper_torque_Nm = [30, 30, 30, 30, 20, 20, 20]"),
+                  "f");
+  ASSERT_TRUE(r.ok) << r.error;
+  EXPECT_EQ(r.robot.franka.upper_torque_Nm[6], 20.0);
+}
+
+TEST(RobotFile, CollisionLowerThresholdsMayNotExceedTheUpperOnes) {
+  RobotLoad r = parse_robot(
+      with_line("lower_torque_Nm", "lower_torque_Nm = [20, 20, 18, 18, 16, 14, 13]"), "f");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("franka.lower_torque_Nm must not exceed franka.upper_torque_Nm"),
+            std::string::npos)
+      << r.error;
+  r = parse_robot(with_line("lower_force_N", "lower_force_N = [21, 20, 20, 25, 25, 25]"), "f");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.error.find("franka.lower_force_N must not exceed franka.upper_force_N"),
+            std::string::npos)
+      << r.error;
+}
+
+TEST(RobotFile, FrankaHandAndDeviceScalarsAreRangeChecked) {
+  EXPECT_NE(parse_robot(with_line("cutoff_hz", "cutoff_hz = 5.0"), "f")
+                .error.find("franka.cutoff_hz: expected a number in [10.0, 1000.0] Hz, got 5"),
+            std::string::npos);
+  EXPECT_NE(parse_robot(with_line("rt_priority", "rt_priority = 0"), "f")
+                .error.find("franka.rt_priority: expected an integer in [1, 99], got 0"),
+            std::string::npos);
+  EXPECT_NE(parse_robot(with_line("command_timeout_ms", "command_timeout_ms = 5.5"), "f")
+                .error.find("franka.command_timeout_ms: expected an integer in [1, 100] ms"),
+            std::string::npos);
+  EXPECT_NE(parse_robot(with_line("force_N", "force_N = 100.0"), "f")
+                .error.find("hand.force_N: expected a number in [1.0, 70.0] N, got 100"),
+            std::string::npos);
+  EXPECT_NE(parse_robot(with_line("epsilon_outer_m", "epsilon_outer_m = -0.01"), "f")
+                .error.find("hand.epsilon_outer_m: expected a number in [0.0, 0.08] m"),
+            std::string::npos);
+  EXPECT_NE(parse_robot(with_line("can_bitrate", "can_bitrate = 5000"), "f")
+                .error.find("devices.can_bitrate: expected an integer in [10000, 1000000] bit/s"),
+            std::string::npos);
+}
+
+TEST(RobotFile, TheBuiltInFrankaSettingsAreTheAdaptersDefaults) {
+  const RobotDescription& r = builtin_robot();
+  EXPECT_EQ(r.franka.cutoff_hz, 100.0);
+  EXPECT_EQ(r.franka.rt_priority, 80);
+  EXPECT_EQ(r.franka.command_timeout_ms, 5);
+  const std::array<double, 7> tau = {20.0, 20.0, 18.0, 18.0, 16.0, 14.0, 12.0};
+  EXPECT_EQ(r.franka.lower_torque_Nm, tau);
+  EXPECT_EQ(r.franka.upper_torque_Nm, tau);
+  const std::array<double, 6> force = {20.0, 20.0, 20.0, 25.0, 25.0, 25.0};
+  EXPECT_EQ(r.franka.lower_force_N, force);
+  EXPECT_EQ(r.franka.upper_force_N, force);
+  EXPECT_EQ(r.hand.speed_mps, 0.1);
+  EXPECT_EQ(r.hand.force_N, 40.0);
+  EXPECT_EQ(r.devices.can_bitrate, 500000);
 }
 
 TEST(RobotFile, DerivedValuesAreDerived) {
