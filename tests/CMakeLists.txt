@@ -33,6 +33,15 @@ add_executable(harmoni_unit_tests
 target_link_libraries(harmoni_unit_tests PRIVATE harmoni_test_support)
 gtest_discover_tests(harmoni_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
+# harmoni-fw --check (hal/target/bringup_check): fake /sys and /proc trees, loopback TCP, a pty,
+# rtnetlink on lo, and the binary's exit statuses (not under qemu-user, which cannot start the
+# aarch64 binary as a child).
+add_executable(harmoni_bringup_tests unit/bringup_check_test.cpp)
+target_link_libraries(harmoni_bringup_tests PRIVATE harmoni_test_support)
+target_compile_definitions(harmoni_bringup_tests PRIVATE HARMONI_FW_BIN="$<TARGET_FILE:harmoni-fw>")
+add_dependencies(harmoni_bringup_tests harmoni-fw)
+gtest_discover_tests(harmoni_bringup_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
+
 # The zero-allocation check replaces the allocator, which the sanitizers also do: it runs in
 # the native and aarch64 builds, not under ASan.
 if(NOT HARMONI_SANITIZE)

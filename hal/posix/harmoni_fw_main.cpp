@@ -6,6 +6,7 @@
 //              [--params FILE] [--linger SECONDS]
 //                                             the executive at 1 kHz on synthetic input, with
 //                                             the host link and persisted parameters
+//   harmoni-fw --check FILE                   is this PC ready for the robot in FILE?
 #include <cinttypes>
 #include <csignal>
 #include <cstdio>
@@ -22,6 +23,8 @@
 #include "hal/posix/rt_runner.hpp"
 #include "hal/replay/replay_runner.hpp"
 #include "hal/replay/worlds.hpp"
+#include "hal/robot/robot_description.hpp"
+#include "hal/target/bringup_check.hpp"
 
 namespace {
 
@@ -32,7 +35,8 @@ constexpr const char* kDescription =
     "  harmoni-fw --jitter-test SECONDS\n"
     "  harmoni-fw --replay TRACE [--log FILE]\n"
     "  harmoni-fw --synthetic SECONDS [--seed N] [--log FILE]\n"
-    "             [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n";
+    "             [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n"
+    "  harmoni-fw --check FILE\n";
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -124,6 +128,18 @@ int synthetic(double seconds, const SyntheticOptions& opt) {
   return 0;
 }
 
+// One line per check; exit 1 when one fails, 2 when the robot file is bad.
+int check(const std::string& robot_path) {
+  const harmoni::hal::RobotLoad r = harmoni::hal::load_robot_file(robot_path);
+  if (!r.ok) {
+    std::fprintf(stderr, "harmoni-fw: %s\n", r.error.c_str());
+    return 2;
+  }
+  const auto lines = harmoni::hal::run_bringup_check(r.robot, {});
+  for (const auto& l : lines) std::printf("%s\n", harmoni::hal::format_check_line(l).c_str());
+  return harmoni::hal::check_exit_status(lines);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -155,23 +171,37 @@ int main(int argc, char** argv) {
   auto* linger = hc::add_duration(app, "--linger", opt.linger_s,
                                   "after the run, keep answering the link for S seconds (status, "
                                   "parameters, log download); SIGINT/SIGTERM end it");
+  std::string check_path;
+  auto* check_opt = app.add_option("--check", check_path,
+                                   "check this PC against the robot file: RT kernel, scheduling, "
+                                   "CAN and the Hunter, FCI, devices; one line each")
+                        ->type_name("FILE");
   if (const int rc = hc::parse(app, argc - 1, argv + 1); rc >= 0) return rc;
 
-  const std::size_t modes = jitter->count() + replay_opt->count() + synth->count();
+  const std::size_t modes =
+      jitter->count() + replay_opt->count() + synth->count() + check_opt->count();
   if (modes > 1) {
-    std::fprintf(stderr, "harmoni-fw: give only one of --jitter-test, --replay, --synthetic\n");
+    std::fprintf(stderr,
+                 "harmoni-fw: give only one of --jitter-test, --replay, --synthetic, --check\n");
     return 2;
   }
   if (modes == 0) {
     std::fprintf(stderr,
-                 "harmoni-fw: give one of --jitter-test SECONDS, --replay TRACE or --synthetic "
-                 "SECONDS ('harmoni-fw --help' describes them)\n");
+                 "harmoni-fw: give one of --jitter-test SECONDS, --replay TRACE, --synthetic "
+                 "SECONDS or --check FILE ('harmoni-fw --help' describes them)\n");
     return 2;
   }
   if ((link->count() + key->count() + params->count() + linger->count()) > 0 &&
       synth->count() == 0) {
     std::fprintf(stderr, "harmoni-fw: --link, --key, --params and --linger go with --synthetic\n");
     return 2;
+  }
+  if (check_opt->count() > 0) {
+    if (app.count("--log") + app.count("--seed") > 0) {
+      std::fprintf(stderr, "harmoni-fw: --check FILE takes no other flag\n");
+      return 2;
+    }
+    return check(check_path);
   }
   if (replay_opt->count() > 0) return replay(trace_path, opt.log_path);
   if (jitter->count() > 0) return jitter_test(jitter_s);
