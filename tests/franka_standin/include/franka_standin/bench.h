@@ -25,11 +25,22 @@ class ArmPhysics {
  public:
   virtual ~ArmPhysics() = default;
   // The state the robot sends this cycle (q, dq, tau_J, tau_J_d, time, robot_mode, errors).
+  // Any current_errors flag set while a loop runs aborts it with ControlException (a reflex), as
+  // the robot does; the stand-in owns `time` (1 ms per cycle) and tau_J_d (the last command) and
+  // overwrites what the bench put there.
   virtual void read(franka::RobotState& s) = 0;
   // The filtered, rate-limited torque the robot applies from now on (Nm, without gravity).
   virtual void command(const std::array<double, 7>& tau_J_d) = 0;
   // The loop started or ended (robot_mode kMove / kIdle).
   virtual void set_moving(bool moving) = 0;
+  // Robot::setCollisionBehavior's thresholds (joint torques in Nm; forces x y z R P Y in N / Nm):
+  // a bench that models contact may raise its reflex flags from them. The default ignores them.
+  virtual void set_collision_behavior(const std::array<double, 7>& /*lower_torque_Nm*/,
+                                      const std::array<double, 7>& /*upper_torque_Nm*/,
+                                      const std::array<double, 6>& /*lower_force_N*/,
+                                      const std::array<double, 6>& /*upper_force_N*/) {}
+  // Robot::automaticErrorRecovery(): a bench that raised reflex flags in read() clears them.
+  virtual void recover() {}
 };
 
 // The Franka Hand behind an address. Calls block as the real ones do.
