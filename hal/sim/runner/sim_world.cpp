@@ -10,6 +10,7 @@
 #include "generated/panda_kinematics.hpp"
 #include "hal/robot/robot_world.hpp"
 #include "hal/sim/mujoco/arm_plant.hpp"
+#include "hal/sim/runner/operator_view.hpp"
 #include "hal/socketcan/socketcan_bus.hpp"
 
 namespace harmoni::hal {
@@ -21,10 +22,6 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint32_t kScanEveryFrames = 143;   // ~7 Hz
 constexpr std::uint32_t kMarkerEveryFrames = 33;  // ~30 Hz
 constexpr std::uint32_t kPoseEveryFrames = 100;   // localisation at 10 Hz
-
-Eigen::Vector3d world_to_frame(const sim::FramePose& f, const Eigen::Vector3d& w) {
-  return f.R.transpose() * (w - f.p);
-}
 
 sim::HunterEmulatorConfig emulator_config(const RobotDescription& robot) {
   sim::HunterEmulatorConfig c;
@@ -51,12 +48,8 @@ SimWorld::SimWorld(const SimOptions& opt)
       lidar_(lidar_model(opt.robot)),
       camera_(camera_model(opt.robot)),
       footprint_(base_footprint(opt.robot)),
+      home_(leader_home()),
       debug_(std::getenv("HARMONI_SIM_DEBUG") != nullptr) {
-  gen::panda::Pose home;
-  gen::panda::Jacobian J;
-  gen::panda::pose_jacobian_flange(arm::to_vec7(modes::kLraHome_rad), home, J);
-  home_p_ = home.p;
-  home_R_ = home.R;
   bus_pose_ = sim::Pose2D{sc_.start_x_m, sc_.start_y_m, sc_.start_yaw_rad};
 }
 
@@ -133,26 +126,8 @@ bool SimWorld::read(std::uint64_t f, app::CycleInput& ci) {
   }
 
   // The operator sees the robots (cameras, the leader in the hand) and acts.
-  OperatorView view;
-  view.mode = mode_;
-  view.base_x_m = bp.x_m;
-  view.base_y_m = bp.y_m;
-  view.base_yaw_rad = bp.yaw_rad;
-  view.base_v_mps = bus_ ? bus_speed_mps_ : emu_.speed_mps();
-  gen::panda::Pose lra_fl;
-  gen::panda::Jacobian J_lra;
-  gen::panda::pose_jacobian_flange(arm::to_vec7(ci.lra.q_rad), lra_fl, J_lra);
-  const arm::Vec6 twist = J_lra * arm::to_vec7(ci.lra.dq_radps);
-  view.lra_p = lra_fl.p;
-  view.lra_R = lra_fl.R;
-  view.lra_v = twist.head<3>();
-  view.lra_w = twist.tail<3>();
-  view.home_p = home_p_;
-  view.home_R = home_R_;
-  const sim::FramePose fra_base = plant_->arm_base_pose(sim::Arm::kFra);
-  view.fra_tcp = world_to_frame(fra_base, plant_->fra_tcp_pose().p);
-  view.object = world_to_frame(fra_base, plant_->object_position());
-  view.object_held = plant_->object_held();
+  const OperatorView view =
+      operator_view(*plant_, ci.lra, mode_, bp, bus_ ? bus_speed_mps_ : emu_.speed_mps(), home_);
   act_ = op_.act(view);
   if (debug_ && f % 2000 == 0 && mode_ != static_cast<std::uint8_t>(Mode::Nav)) {
     std::fprintf(stderr, "t %.1f %s tcp (%.3f %.3f %.3f) obj (%.3f %.3f %.3f) held %d grip %.3f\n",

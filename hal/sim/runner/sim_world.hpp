@@ -17,6 +17,7 @@
 #include "hal/loop/world.hpp"
 #include "hal/sim/hunter_emulator.hpp"
 #include "hal/sim/operator_model.hpp"
+#include "hal/sim/runner/operator_view.hpp"
 #include "hal/sim/runner/sim_runner.hpp"
 #include "hal/sim/world_sensors.hpp"
 
@@ -83,8 +84,6 @@ class SimWorld : public World {
   const LidarModel lidar_;
   const CameraModel camera_;
   const BaseFootprint footprint_;
-  Eigen::Vector3d home_p_;
-  Eigen::Matrix3d home_R_;
 
   // With a real bus the base's true pose lives on the other side of it: the world places the
   // base where the core's own odometry puts it (what it decoded from 0x221).
@@ -101,6 +100,7 @@ class SimWorld : public World {
   bool finished_ = false;
   bool completed_ = false;
   std::string outcome_;
+  const LeaderHome home_;  // the leader flange at its home joints, as the operator knows it
   bool debug_ = false;
 };
 
