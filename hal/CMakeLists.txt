@@ -41,3 +41,20 @@ if(HARMONI_BUILD_HOST)
   add_subdirectory(sim/mujoco)
   add_subdirectory(sim/runner)
 endif()
+
+# The arms and the Hand over FCI (hal/franka, DESIGN §4): libfranka 0.9.x, the last line for the
+# Panda. Debian packages no libfranka: without one the adapter builds against the stand-in under
+# tests/franka_standin (same API subset, a bench behind it), added here so that it exists with
+# HARMONI_BUILD_TESTS=OFF as well. Not in the harmoni_hal glob: only what drives real arms links it.
+find_package(Franka 0.9 QUIET)
+if(Franka_FOUND AND Franka_VERSION VERSION_GREATER_EQUAL 0.10)
+  message(FATAL_ERROR "libfranka ${Franka_VERSION} was found, but the Panda needs libfranka 0.9.x "
+    "(0.10 and later are for the FR3). Install 0.9.2 or point Franka_DIR at it.")
+endif()
+if(NOT Franka_FOUND)
+  add_subdirectory(${PROJECT_SOURCE_DIR}/tests/franka_standin
+                   ${CMAKE_BINARY_DIR}/franka_standin)
+  set(HARMONI_FRANKA_STANDIN ON CACHE INTERNAL "hal/franka builds against the libfranka stand-in")
+else()
+  set(HARMONI_FRANKA_STANDIN OFF CACHE INTERNAL "hal/franka builds against the real libfranka")
+endif()

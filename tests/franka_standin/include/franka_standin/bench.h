@@ -51,6 +51,10 @@ class HandPhysics {
   virtual bool grasp(double width_m, double speed_mps, double force_N, double eps_inner_m,
                      double eps_outer_m) = 0;
   virtual franka::GripperState state() = 0;
+  // Gripper::homing(): by default a move to max_width. Gripper::stop(): by default nothing to
+  // stop (a bench whose calls block may end a running one early).
+  virtual bool homing() { return move(state().max_width, 0.1); }
+  virtual bool stop() { return true; }
 };
 
 class Bench {
