@@ -58,3 +58,11 @@ if(NOT Franka_FOUND)
 else()
   set(HARMONI_FRANKA_STANDIN OFF CACHE INTERNAL "hal/franka builds against the real libfranka")
 endif()
+add_library(harmoni_franka STATIC franka/franka_arm.cpp franka/franka_hand.cpp)
+target_include_directories(harmoni_franka PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(harmoni_franka PUBLIC harmoni_firmware Franka::Franka Threads::Threads
+  PRIVATE harmoni_flags)
+if(HARMONI_FRANKA_STANDIN)
+  # For the hardware-in-the-loop wiring only (it installs a bench); the adapter does not look.
+  target_compile_definitions(harmoni_franka INTERFACE HARMONI_FRANKA_STANDIN=1)
+endif()

@@ -2,8 +2,11 @@
 # Only meaningful without a real libfranka (the bench is the stand-in's).
 if(TARGET franka_standin_simple_bench)
   add_executable(harmoni_franka_tests
-    standin_test.cpp)
-  target_link_libraries(harmoni_franka_tests PRIVATE franka_standin_simple_bench
+    mailbox_test.cpp
+    standin_test.cpp
+    franka_arm_test.cpp
+    franka_hand_test.cpp)
+  target_link_libraries(harmoni_franka_tests PRIVATE harmoni_franka franka_standin_simple_bench
     harmoni_test_support)
   gtest_discover_tests(harmoni_franka_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endif()
