@@ -96,7 +96,8 @@ class SimBench::HandSide : public franka_standin::HandPhysics {
     double w0 = 0.0;
     const std::uint64_t seq = command(false, width_m, w0);
     const double w = wait(w0, width_m, speed_mps, seq);
-    return std::fabs(w - width_m) < 0.005;
+    std::lock_guard<std::mutex> lock(b_.mu_);
+    return seq == b_.gripper_cmd_seq_ && std::fabs(w - width_m) < 0.005;
   }
   bool grasp(double width_m, double speed_mps, double force_N, double eps_inner_m,
              double eps_outer_m) override {
@@ -109,6 +110,13 @@ class SimBench::HandSide : public franka_standin::HandPhysics {
     (void)wait(w0, width_m, speed_mps, seq);
     std::lock_guard<std::mutex> lock(b_.mu_);
     return seq == b_.gripper_cmd_seq_ && b_.plant_.object_held();
+  }
+  // Ends a running move or grasp early (it returns false); the plant's fingers keep their target
+  // (they have only the open and the closed one).
+  bool stop() override {
+    std::lock_guard<std::mutex> lock(b_.mu_);
+    ++b_.gripper_cmd_seq_;
+    return true;
   }
   franka::GripperState state() override {
     std::lock_guard<std::mutex> lock(b_.mu_);

@@ -82,8 +82,12 @@ class SimBench : public franka_standin::Bench {
   std::uint8_t take_keys() { return keys_.exchange(0, std::memory_order_acq_rel); }
   // The eye-in-hand camera's newest world pose.
   sim::FramePose camera_pose() { return camera_.newest(); }
-  // The task's newest state (one reader thread).
-  BenchTask task() { return task_.newest(); }
+  // The task's newest state. Any thread: readers queue only behind each other, never behind the
+  // physics thread.
+  BenchTask task() {
+    std::lock_guard<std::mutex> lock(task_read_mu_);
+    return task_.newest();
+  }
 
   const Scenario& scenario() const { return sc_; }
   const RobotDescription& robot() const { return robot_; }
@@ -124,6 +128,7 @@ class SimBench : public franka_standin::Bench {
   TripleBuffer<BaseIn> base_in_;         // executive -> physics
   TripleBuffer<sim::FramePose> camera_;  // physics -> sensor source
   TripleBuffer<BenchTask> task_;         // physics -> task()
+  std::mutex task_read_mu_;              // task()'s readers among themselves
   BenchTask task_now_;                   // the physics thread's copy
   std::atomic<std::uint8_t> mode_{0};
   std::atomic<std::uint8_t> keys_{0};
