@@ -214,7 +214,39 @@ TEST_F(Bench, TheBaseGoesWhereTheCoresOdometryPutsIt) {
   EXPECT_TRUE(eventually([&] { return std::fabs(fra_base_x() - (x0 + 1.0)) < 1e-6; }));
   EXPECT_TRUE(eventually([&] { return set_->bench->task().steps > 0; }));
   EXPECT_GT(set_->bench->task().clearance_m, 0.0);
+  EXPECT_EQ(set_->bench->task().base_collisions, 0u);
+  // Odometry that puts the base into the wall behind it: a base collision, no clearance.
+  out.telemetry.base = app::BasePose{0.1, sc.start_y_m, 0.0};
+  set_->sensors->observe(out);
+  EXPECT_TRUE(eventually([&] { return set_->bench->task().base_collisions == 1; }));
+  EXPECT_LE(set_->bench->task().clearance_m, 1e-6);
+  EXPECT_LE(set_->bench->task().min_clearance_m, 1e-6);
+}
+
+TEST_F(Bench, TheTaskIsDoneOnceTheDroppedObjectLiesInTheBinAndNavigationIsShown) {
+  HARMONI_SKIP_THREADED_UNDER_QEMU();
+  const Scenario sc = paper_scenario();
+  make(sc);
+  const sim::SceneConfig c = scene_for(sc, test_robot());
+  set_->bench->with_plant_mutable([&](sim::ArmPlant& p) {
+    // The base is at the start pose, heading along +x.
+    p.set_object_position(sc.start_x_m + c.bin_x_m, sc.start_y_m + c.bin_y_m,
+                          c.base_deck_height_m + 0.3);
+  });
+  SimOperatorStation& station = *set_->station;
+  app::CycleOutput out;
+  out.telemetry.mode = 0;  // navigation, but nothing was dropped yet
+  station.show(out);
+  EXPECT_TRUE(eventually([&] { return set_->bench->task().object_in_bin; }));
   EXPECT_FALSE(set_->bench->task().completed);
+  out.telemetry.mode = 3;  // DROP
+  station.show(out);
+  EXPECT_TRUE(eventually([&] { return set_->bench->task().dropped; }));
+  EXPECT_FALSE(set_->bench->task().completed);
+  out.telemetry.mode = 0;  // back in navigation
+  station.show(out);
+  EXPECT_TRUE(eventually([&] { return set_->bench->task().completed; }));
+  EXPECT_EQ(set_->bench->task().arm_collisions, 0u);
 }
 
 // The station: the operator model, shown manipulation, brings the follower's TCP above the

@@ -97,6 +97,12 @@ class SimBench : public franka_standin::Bench {
     std::lock_guard<std::mutex> lock(mu_);
     return f(static_cast<const sim::ArmPlant&>(plant_));
   }
+  // Tests: place things in the world (the object, ...) between two physics steps.
+  template <class F>
+  auto with_plant_mutable(F&& f) {
+    std::lock_guard<std::mutex> lock(mu_);
+    return f(plant_);
+  }
 
  private:
   class ArmSide;
