@@ -1,5 +1,8 @@
 #include "hal/sim/bench/sim_bench.hpp"
 
+#include <pthread.h>
+#include <sched.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -228,6 +231,13 @@ void SimBench::place_base(const sim::Pose2D& pose, double v_mps) {
 }
 
 void SimBench::run() {
+  sched_param param{};
+  param.sched_priority = kPhysicsPriority;
+  const bool rt = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param) == 0;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    task_now_.physics_realtime = rt;
+  }
   std::int64_t deadline = now_ns();
   while (!stop_.load(std::memory_order_relaxed)) {
     deadline += kPeriod_ns;

@@ -50,10 +50,15 @@ struct BenchTask {
   std::uint64_t steps = 0;            // physics steps (ms of simulated time)
   std::uint64_t late_steps = 0;       // steps that started more than 1 ms after their deadline
   std::uint64_t resyncs = 0;          // deadlines moved to now after falling 20 ms behind
+  bool physics_realtime = false;      // the physics thread got SCHED_FIFO (kPhysicsPriority)
 };
 
 class SimBench : public franka_standin::Bench {
  public:
+  // The physics thread's SCHED_FIFO priority where permitted (else it runs as a normal thread):
+  // above the FCI loops' default 80, as the real arms are hardware of their own.
+  static constexpr int kPhysicsPriority = 85;
+
   SimBench(const Scenario& sc, const RobotDescription& robot, const OperatorConfig& op,
            std::uint64_t seed);
   ~SimBench() override;  // stops the physics thread
@@ -63,7 +68,8 @@ class SimBench : public franka_standin::Bench {
   // Loads the scene, puts the base at the scenario's start pose and the object on its stand.
   // Returns "" or what was wrong. Before start().
   std::string load();
-  // The physics thread: started once, stopped and joined by stop() (idempotent).
+  // The physics thread: started once, stopped and joined by stop() (idempotent). It asks for
+  // SCHED_FIFO at kPhysicsPriority and carries on without it where that is not permitted.
   void start();
   void stop();
   bool running() const { return thread_.joinable(); }
