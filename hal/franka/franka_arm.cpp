@@ -260,13 +260,13 @@ std::string FrankaArm::start() {
   if (impl_->loop_state.load() != ArmLoopState::kIdle) {
     return impl_->who + ": already started (recover() restarts a stopped loop)";
   }
-  const std::string bad = check_config(impl_->cfg);
+  std::string bad = check_config(impl_->cfg);
   if (!bad.empty()) return bad;
   impl_->loop_state.store(ArmLoopState::kConnecting);
   try {
     impl_->connect();
   } catch (const std::exception& e) {
-    const std::string text =
+    std::string text =
         impl_->who + ": cannot connect to FCI at " + impl_->cfg.address + ": " + e.what();
     impl_->robot.reset();
     impl_->finish(text, "");

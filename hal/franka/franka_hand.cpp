@@ -173,7 +173,7 @@ std::string FrankaHand::start() {
   try {
     impl_->gripper = std::make_unique<franka::Gripper>(impl_->cfg.address);
   } catch (const std::exception& e) {
-    const std::string text =
+    std::string text =
         "hand: cannot connect to the Franka Hand at " + impl_->cfg.address + ": " + e.what();
     std::lock_guard<std::mutex> lock(impl_->status_mutex);
     impl_->status.last_result = text;

@@ -37,7 +37,8 @@ Errors::Errors(const std::array<bool, 41>& errors)
 
 Errors::Errors() : Errors(std::array<bool, 41>{}) {}
 Errors::Errors(const Errors& other) : Errors(other.errors_) {}
-Errors& Errors::operator=(Errors other) {
+// libfranka 0.9.2 takes `other` by value.
+Errors& Errors::operator=(Errors other) {  // NOLINT(performance-unnecessary-value-param)
   errors_ = other.errors_;
   return *this;
 }

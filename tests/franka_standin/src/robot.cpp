@@ -75,6 +75,8 @@ void assert_owning(const std::unique_lock<std::mutex>& lock) {
 }
 }  // namespace
 
+// The callback by value, as libfranka 0.9.2 declares it.
+// NOLINTNEXTLINE(performance-unnecessary-value-param)
 void Robot::control(std::function<Torques(const RobotState&, franka::Duration)> control_callback,
                     bool limit_rate, double cutoff_frequency) {
   std::unique_lock<std::mutex> lock(control_mutex_, std::try_to_lock);
@@ -84,6 +86,8 @@ void Robot::control(std::function<Torques(const RobotState&, franka::Duration)> 
   impl_->control(control_callback, limit_rate, cutoff_frequency);
 }
 
+// By value, as libfranka 0.9.2 declares it.
+// NOLINTNEXTLINE(performance-unnecessary-value-param)
 void Robot::read(std::function<bool(const RobotState&)> read_callback) {
   std::unique_lock<std::mutex> lock(control_mutex_, std::try_to_lock);
   assert_owning(lock);

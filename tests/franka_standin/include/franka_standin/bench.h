@@ -19,15 +19,17 @@
 
 namespace franka_standin {
 
-// One arm behind one FCI address. Called from that arm's control thread; a bench serialises
-// access to its model itself.
+// One arm behind one FCI address. Called from the thread that uses that arm's franka::Robot
+// (its control loop; readOnce, setCollisionBehavior, automaticErrorRecovery from their callers);
+// a bench serialises access to its model itself.
 class ArmPhysics {
  public:
   virtual ~ArmPhysics() = default;
   // The state the robot sends this cycle (q, dq, tau_J, tau_J_d, time, robot_mode, errors).
-  // Any current_errors flag set while a loop runs aborts it with ControlException (a reflex), as
-  // the robot does; the stand-in owns `time` (1 ms per cycle) and tau_J_d (the last command) and
-  // overwrites what the bench put there.
+  // The stand-in owns time (the 1 ms tick), tau_J_d (its last command), robot_mode and
+  // control_command_success_rate and overwrites what the bench put there. current_errors flags
+  // the bench sets are merged into the robot's (sticky until automaticErrorRecovery, which calls
+  // recover()); any flag set while a loop runs aborts it with ControlException, as a reflex.
   virtual void read(franka::RobotState& s) = 0;
   // The filtered, rate-limited torque the robot applies from now on (Nm, without gravity).
   virtual void command(const std::array<double, 7>& tau_J_d) = 0;
