@@ -5,6 +5,7 @@
 
 #include <array>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <thread>
 
@@ -74,19 +75,21 @@ TEST(Mailbox, NoTornReadsUnderAWriterThread) {
       box.write(w);
     }
   });
-  std::uint64_t last = 0, torn = 0, backwards = 0, reads = 0;
+  // Read until many different values went by (the writer thread may start late on a loaded
+  // machine: the deadline only bounds a hang).
+  std::uint64_t last = 0, torn = 0, backwards = 0, changes = 0;
   Wide r;
-  for (int i = 0; i < 200000; ++i) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (changes < 2000 && std::chrono::steady_clock::now() < deadline) {
     if (!box.read(r)) continue;
-    ++reads;
     for (std::uint64_t v : r.words) torn += v != r.words[0];
     backwards += r.words[0] < last;
+    changes += r.words[0] != last;
     last = r.words[0];
   }
   done = true;
   writer.join();
-  EXPECT_GT(reads, 0u);
-  EXPECT_GT(last, 0u);
+  EXPECT_EQ(changes, 2000u);
   EXPECT_EQ(torn, 0u);
   EXPECT_EQ(backwards, 0u);
 }
