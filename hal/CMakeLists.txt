@@ -40,7 +40,6 @@ target_link_libraries(harmoni-fw PRIVATE harmoni_hal harmoni_cli_args)
 if(HARMONI_BUILD_HOST)
   add_subdirectory(sim/mujoco)
   add_subdirectory(sim/runner)
-  add_subdirectory(sim/bench)
 endif()
 
 # The arms and the Hand over FCI (hal/franka, DESIGN §4): libfranka 0.9.x, the last line for the
@@ -66,4 +65,8 @@ target_link_libraries(harmoni_franka PUBLIC harmoni_firmware Franka::Franka Thre
 if(HARMONI_FRANKA_STANDIN)
   # For the hardware-in-the-loop wiring only (it installs a bench); the adapter does not look.
   target_compile_definitions(harmoni_franka INTERFACE HARMONI_FRANKA_STANDIN=1)
+endif()
+# The MuJoCo bench behind the stand-in (the hardware-in-the-loop run): host build, stand-in only.
+if(HARMONI_BUILD_HOST AND HARMONI_FRANKA_STANDIN)
+  add_subdirectory(sim/bench)
 endif()
