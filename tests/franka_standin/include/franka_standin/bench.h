@@ -19,17 +19,30 @@
 
 namespace franka_standin {
 
-// One arm behind one FCI address. Called from that arm's control thread; a bench serialises
-// access to its model itself.
+// One arm behind one FCI address. Called from the thread that uses that arm's franka::Robot
+// (its control loop; readOnce, setCollisionBehavior, automaticErrorRecovery from their callers);
+// a bench serialises access to its model itself.
 class ArmPhysics {
  public:
   virtual ~ArmPhysics() = default;
   // The state the robot sends this cycle (q, dq, tau_J, tau_J_d, time, robot_mode, errors).
+  // The stand-in owns time (the 1 ms tick), tau_J_d (its last command), robot_mode and
+  // control_command_success_rate and overwrites what the bench put there. current_errors flags
+  // the bench sets are merged into the robot's (sticky until automaticErrorRecovery, which calls
+  // recover()); any flag set while a loop runs aborts it with ControlException, as a reflex.
   virtual void read(franka::RobotState& s) = 0;
   // The filtered, rate-limited torque the robot applies from now on (Nm, without gravity).
   virtual void command(const std::array<double, 7>& tau_J_d) = 0;
   // The loop started or ended (robot_mode kMove / kIdle).
   virtual void set_moving(bool moving) = 0;
+  // Robot::setCollisionBehavior's thresholds (joint torques in Nm; forces x y z R P Y in N / Nm):
+  // a bench that models contact may raise its reflex flags from them. The default ignores them.
+  virtual void set_collision_behavior(const std::array<double, 7>& /*lower_torque_Nm*/,
+                                      const std::array<double, 7>& /*upper_torque_Nm*/,
+                                      const std::array<double, 6>& /*lower_force_N*/,
+                                      const std::array<double, 6>& /*upper_force_N*/) {}
+  // Robot::automaticErrorRecovery(): a bench that raised reflex flags in read() clears them.
+  virtual void recover() {}
 };
 
 // The Franka Hand behind an address. Calls block as the real ones do.
@@ -40,6 +53,10 @@ class HandPhysics {
   virtual bool grasp(double width_m, double speed_mps, double force_N, double eps_inner_m,
                      double eps_outer_m) = 0;
   virtual franka::GripperState state() = 0;
+  // Gripper::homing(): by default a move to max_width. Gripper::stop(): by default nothing to
+  // stop (a bench whose calls block may end a running one early).
+  virtual bool homing() { return move(state().max_width, 0.1); }
+  virtual bool stop() { return true; }
 };
 
 class Bench {
