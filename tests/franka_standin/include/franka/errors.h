@@ -34,7 +34,7 @@
   X(cartesian_motion_generator_joint_velocity_limits_violation)  \
   X(cartesian_motion_generator_joint_velocity_discontinuity)     \
   X(cartesian_motion_generator_joint_acceleration_discontinuity) \
-  X(cartesian_pose_motion_generator_invalid_frame)               \
+  X(cartesian_position_motion_generator_invalid_frame)           \
   X(force_controller_desired_force_tolerance_violation)          \
   X(controller_torque_discontinuity)                             \
   X(start_elbow_sign_inconsistent)                               \
