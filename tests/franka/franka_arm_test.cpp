@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <string>
@@ -220,6 +221,25 @@ TEST_F(FrankaArmTest, AStaleCommandBecomesZeroTorqueAndThenFinishesTheMotion) {
   const auto sent = leader_bench_->command_history();
   ASSERT_FALSE(sent.empty());
   EXPECT_DOUBLE_EQ(sent.back()[1], 0.0);  // the stale command became zero before the end
+}
+
+TEST_F(FrankaArmTest, EnforcedRealtimeWithoutAnRtKernelStopsTheLoopWithTheReason) {
+  std::ifstream rt("/sys/kernel/realtime");
+  int flag = 0;
+  if ((rt >> flag) && flag == 1) GTEST_SKIP() << "this kernel is PREEMPT_RT";
+  FrankaArmConfig c = test_arm_config("leader", "lra");
+  c.enforce_rt = true;
+  FrankaArm arm(c);
+  ASSERT_EQ(arm.start(), "");
+  ASSERT_TRUE(eventually([&] { return arm.status().state == ArmLoopState::kStopped; }));
+  // Without SCHED_FIFO permission the adapter refuses; with it (root), libfranka's kEnforce
+  // check refuses the non-RT kernel.
+  const std::string err = arm.status().error;
+  EXPECT_TRUE(err.find("SCHED_FIFO priority 80 is not permitted") != std::string::npos ||
+              err.find("RealtimeException: libfranka: Running kernel does not have realtime") !=
+                  std::string::npos)
+      << err;
+  EXPECT_EQ(leader_bench_->commands(), 0u);
 }
 
 }  // namespace
