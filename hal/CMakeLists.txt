@@ -71,3 +71,14 @@ endif()
 if(HARMONI_BUILD_HOST AND HARMONI_FRANKA_STANDIN)
   add_subdirectory(sim/bench)
 endif()
+
+# The robot backend (hal/target: TargetWorld and harmoni-fw --robot): the arms over hal/franka,
+# the Hunter over SocketCAN. Built on the stand-in in a host build, it also takes the MuJoCo
+# bench for the hardware-in-the-loop run.
+add_library(harmoni_target STATIC target/target_world.cpp target/robot_run.cpp)
+target_link_libraries(harmoni_target PUBLIC harmoni_hal harmoni_franka PRIVATE harmoni_flags)
+if(TARGET harmoni_sim_bench)
+  target_link_libraries(harmoni_target PRIVATE harmoni_sim_bench)
+  target_compile_definitions(harmoni_target PRIVATE HARMONI_HIL_BENCH=1)
+endif()
+target_link_libraries(harmoni-fw PRIVATE harmoni_target)

@@ -52,6 +52,20 @@ arm::DropConfig Controller::drop_config() const {
 }
 
 void Controller::run_control(const CycleInput& in, CycleOutput& out, core::LogRecordWriter& log) {
+  // Nothing is known of an arm before its first fresh state (on the robot the FCI loops start
+  // independently; init frames carry no state at all): no torque, no base command, no mode
+  // change, and the follower's hold pose is its first real state.
+  lra_seen_ = lra_seen_ || in.lra.fresh;
+  fra_seen_ = fra_seen_ || in.fra.fresh;
+  if (!lra_seen_ || !fra_seen_) {
+    nav_cmd_ = modes::NavCommand{};
+    const double step = params_.get(ParamId::kArmTauRateLimit);
+    (void)shaper_lra_.shape(Joints{}, step, out.tau_lra_Nm);
+    (void)shaper_fra_.shape(Joints{}, step, out.tau_fra_Nm);
+    out.gripper.close = gripper_closed_;
+    out.gripper.width_m = gripper_closed_ ? 0.0 : 0.08;
+    return;
+  }
   ArmKin lra;
   ArmKin fra;
   gen::panda::Pose p;

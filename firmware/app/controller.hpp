@@ -106,6 +106,8 @@ class Controller {
   Joints lra_lock_q_{};
   Joints fra_hold_q_{};
   bool fra_hold_set_ = false;
+  bool lra_seen_ = false;  // a fresh state has arrived at least once
+  bool fra_seen_ = false;
   bool gripper_closed_ = false;
 
   base::BaseSupervisor base_;

@@ -7,6 +7,9 @@
 //                                             the executive at 1 kHz on synthetic input, with
 //                                             the host link and persisted parameters
 //   harmoni-fw --check FILE                   is this PC ready for the robot in FILE?
+//   harmoni-fw --robot FILE [--scenario NAME|FILE] [--log FILE] [--trace FILE] [--max-time S]
+//              [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S] [--enforce-rt]
+//                                             the paper's task on the robot
 #include <cinttypes>
 #include <csignal>
 #include <cstdio>
@@ -25,6 +28,7 @@
 #include "hal/replay/worlds.hpp"
 #include "hal/robot/robot_description.hpp"
 #include "hal/target/bringup_check.hpp"
+#include "hal/target/robot_run.hpp"
 
 namespace {
 
@@ -36,7 +40,10 @@ constexpr const char* kDescription =
     "  harmoni-fw --replay TRACE [--log FILE]\n"
     "  harmoni-fw --synthetic SECONDS [--seed N] [--log FILE]\n"
     "             [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n"
-    "  harmoni-fw --check FILE\n";
+    "  harmoni-fw --check FILE\n"
+    "  harmoni-fw --robot FILE [--scenario NAME|FILE] [--seed N] [--log FILE] [--trace FILE]\n"
+    "             [--max-time S] [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n"
+    "             [--enforce-rt]\n";
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -176,25 +183,62 @@ int main(int argc, char** argv) {
                                    "check this PC against the robot file: RT kernel, scheduling, "
                                    "CAN and the Hunter, FCI, devices; one line each")
                         ->type_name("FILE");
+  harmoni::hal::RobotRunOptions ro;
+  auto* robot_opt = app.add_option("--robot", ro.robot_path,
+                                   "run the paper's task on the robot this robot file describes: "
+                                   "both Pandas over FCI, the Hand, the Hunter over CAN")
+                        ->type_name("FILE");
+  auto* scenario_opt =
+      app.add_option("--scenario", ro.scenario,
+                     "with --robot: the room (its map and the object): paper (the default) or a "
+                     "scenario TOML file")
+          ->type_name("NAME|FILE");
+  auto* trace_opt = app.add_option("--trace", ro.trace_path,
+                                   "with --robot: record every cycle input, for harmoni replay")
+                        ->type_name("FILE");
+  auto* max_time = hc::add_run_length(app, "--max-time", ro.max_time_s,
+                                      "with --robot: end the run after S seconds");
+  auto* enforce_rt = app.add_flag("--enforce-rt", ro.enforce_rt,
+                                  "with --robot: libfranka's RealtimeConfig::kEnforce (refuse to "
+                                  "run the arms without PREEMPT_RT and SCHED_FIFO)");
   if (const int rc = hc::parse(app, argc - 1, argv + 1); rc >= 0) return rc;
 
-  const std::size_t modes =
-      jitter->count() + replay_opt->count() + synth->count() + check_opt->count();
+  const std::size_t modes = jitter->count() + replay_opt->count() + synth->count() +
+                            check_opt->count() + robot_opt->count();
   if (modes > 1) {
-    std::fprintf(stderr,
-                 "harmoni-fw: give only one of --jitter-test, --replay, --synthetic, --check\n");
+    std::fprintf(stderr, "harmoni-fw: give only one of --jitter-test, --replay, --synthetic, "
+                         "--check, --robot\n");
     return 2;
   }
   if (modes == 0) {
     std::fprintf(stderr,
                  "harmoni-fw: give one of --jitter-test SECONDS, --replay TRACE, --synthetic "
-                 "SECONDS or --check FILE ('harmoni-fw --help' describes them)\n");
+                 "SECONDS, --check FILE or --robot FILE ('harmoni-fw --help' describes them)\n");
     return 2;
   }
   if ((link->count() + key->count() + params->count() + linger->count()) > 0 &&
-      synth->count() == 0) {
-    std::fprintf(stderr, "harmoni-fw: --link, --key, --params and --linger go with --synthetic\n");
+      synth->count() + robot_opt->count() == 0) {
+    std::fprintf(stderr,
+                 "harmoni-fw: --link, --key, --params and --linger go with --synthetic or "
+                 "--robot\n");
     return 2;
+  }
+  if ((scenario_opt->count() + trace_opt->count() + max_time->count() + enforce_rt->count()) >
+          0 &&
+      robot_opt->count() == 0) {
+    std::fprintf(stderr,
+                 "harmoni-fw: --scenario, --trace, --max-time and --enforce-rt go with --robot\n");
+    return 2;
+  }
+  if (robot_opt->count() > 0) {
+    ro.seed = opt.seed;
+    ro.log_path = opt.log_path;
+    ro.link = {opt.link, opt.key_path, opt.params_path, {}};
+    ro.linger_s = opt.linger_s;
+    ro.stop = [] { return g_stop != 0; };
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    return harmoni::hal::run_robot(ro, stdout, stderr);
   }
   if (check_opt->count() > 0) {
     if (app.count("--log") + app.count("--seed") > 0) {

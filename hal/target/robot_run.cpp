@@ -199,8 +199,8 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
   parts.station = bench->station.get();
   franka_standin::install_bench(bench->bench);
   parts.finished = [b = bench.get()] { return b->bench->task().completed; };
-  HilFaults faults;
-  if (std::string e = faults.parse(std::getenv("HARMONI_HIL_FAULTS"), robot); !e.empty()) {
+  HilFaults hil_faults;
+  if (std::string e = hil_faults.parse(std::getenv("HARMONI_HIL_FAULTS"), robot); !e.empty()) {
     return fail(2, e);
   }
   std::fprintf(out,
@@ -250,11 +250,11 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
   lo.linger_s = opt.linger_s;
   lo.stop = opt.stop;
 #if HARMONI_HIL_BENCH
-  faults.start();
+  hil_faults.start();
 #endif
   const LoopResult r = run_frames(*ctl, world, lo);
 #if HARMONI_HIL_BENCH
-  faults.stop();
+  hil_faults.stop();
 #endif
   hand.stop();
   follower.stop();
