@@ -28,6 +28,7 @@ add_executable(harmoni_unit_tests
   unit/determinism_test.cpp
   unit/hal_posix_test.cpp
   unit/frame_loop_test.cpp
+  unit/frame_loop_link_test.cpp
   unit/robot_description_test.cpp
 )
 target_link_libraries(harmoni_unit_tests PRIVATE harmoni_test_support)

@@ -92,6 +92,8 @@ LoopResult run_frames(app::Controller& ctl, World& world, const LoopOptions& opt
     fail(res, std::move(e), 1);
     return res;
   }
+  // The world's real devices, for `ctl status` and `ctl recover` (before the server thread runs).
+  if (link.server() != nullptr) link.server()->set_devices(world.devices());
   link.start(ctl, say);
   res.started = true;
   HostLinkServer* server = link.server();
@@ -134,7 +136,7 @@ LoopResult run_frames(app::Controller& ctl, World& world, const LoopOptions& opt
     record(ci, *out);
     if (server) {
       server->frame_output(
-          *out, ctl,
+          ci, *out, ctl,
           {outs.log ? outs.log->dropped_frames() : 0, res.late_wakeups, world.bus_stats()});
     }
     world.write(f, ci, *out, ctl);

@@ -32,7 +32,7 @@ constexpr const char* kDescription =
     "  harmoni-fw --jitter-test SECONDS\n"
     "  harmoni-fw --replay TRACE [--log FILE]\n"
     "  harmoni-fw --synthetic SECONDS [--seed N] [--log FILE]\n"
-    "             [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n";
+    "             [--link ADDR:PORT [--link-public] [--key FILE]] [--params FILE] [--linger S]\n";
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -44,6 +44,7 @@ struct SyntheticOptions {
   std::string key_path;
   std::string params_path;
   double linger_s = 0.0;
+  bool link_public = false;
 };
 
 void print_setup(const harmoni::hal::RtSetup& s) {
@@ -92,7 +93,7 @@ int synthetic(double seconds, const SyntheticOptions& opt) {
   lo.pacing = harmoni::hal::Pacing::kRealTime;
   lo.max_frames = static_cast<std::uint64_t>(seconds * 1000.0);
   lo.log_path = opt.log_path;
-  lo.link = {opt.link, opt.key_path, opt.params_path, {}};
+  lo.link = {opt.link, opt.key_path, opt.params_path, {}, opt.link_public};
   lo.say = harmoni::hal::print_say("harmoni-fw", stdout);
   lo.linger_s = opt.linger_s;
   lo.stop = [] { return g_stop != 0; };
@@ -147,6 +148,8 @@ int main(int argc, char** argv) {
   auto* link =
       app.add_option("--link", opt.link, "serve the host link (UDP; port 0 picks a free one)")
           ->type_name("ADDR:PORT");
+  auto* link_public = app.add_flag("--link-public", opt.link_public,
+                                   "confirm a --link address beyond loopback (e.g. 0.0.0.0)");
   auto* key = app.add_option("--key", opt.key_path, "shared key for commands that change anything")
                   ->type_name("FILE");
   auto* params = app.add_option("--params", opt.params_path,
@@ -168,9 +171,12 @@ int main(int argc, char** argv) {
                  "SECONDS ('harmoni-fw --help' describes them)\n");
     return 2;
   }
-  if ((link->count() + key->count() + params->count() + linger->count()) > 0 &&
+  if ((link->count() + link_public->count() + key->count() + params->count() + linger->count()) >
+          0 &&
       synth->count() == 0) {
-    std::fprintf(stderr, "harmoni-fw: --link, --key, --params and --linger go with --synthetic\n");
+    std::fprintf(
+        stderr,
+        "harmoni-fw: --link, --link-public, --key, --params and --linger go with --synthetic\n");
     return 2;
   }
   if (replay_opt->count() > 0) return replay(trace_path, opt.log_path);

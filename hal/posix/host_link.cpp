@@ -8,8 +8,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
@@ -41,6 +43,10 @@ std::string HostLinkServer::open(HostLinkConfig cfg, const app::Controller& ctl)
   m.cfg = std::move(cfg);
   if (m.cfg.key != nullptr && !crypto_ready()) return "libsodium could not initialise";
   (void)crypto_ready();
+  for (std::size_t i = 0; i < sizeof m.cookie_key; i += 8) {
+    const std::uint64_t r = random_u64();
+    std::memcpy(m.cookie_key + i, &r, 8);
+  }
   m.fd = ::socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK | SOCK_CLOEXEC, 0);
   if (m.fd < 0)
     return std::string("host link: cannot create a UDP socket: ") + std::strerror(errno);
@@ -70,6 +76,8 @@ void HostLinkServer::sync(const app::Controller& ctl) {
   for (std::size_t i = 0; i < core::kParamCount; ++i) m.latest.values[i] = ctl.params().value_at(i);
 }
 
+void HostLinkServer::set_devices(Devices* devices) { impl_->devices = devices; }
+
 // ---------------------------------------------------------------- real-time side
 
 void HostLinkServer::frame_input(app::CycleInput& in) {
@@ -81,6 +89,8 @@ void HostLinkServer::frame_input(app::CycleInput& in) {
     if (in.params.commit_id != 0) return;  // the frame has its own commit: wait one frame
     in.params.commit_id = m.held.commit_id;
     in.params.items = m.held.items;
+  } else if (m.held.kind == Command::kKey) {
+    in.keys |= m.held.keys;
   } else {
     in.force_mode = m.held.force_mode;
   }
@@ -90,10 +100,44 @@ void HostLinkServer::frame_input(app::CycleInput& in) {
   m.holding = false;
 }
 
-void HostLinkServer::frame_output(const app::CycleOutput& out, const app::Controller& ctl,
-                                  const LoopStats& loop) {
+namespace {
+
+double max_abs(const app::Joints& j) {
+  double m = 0.0;
+  for (const double v : j) m = std::max(m, std::fabs(v));
+  return m;
+}
+
+}  // namespace
+
+void HostLinkServer::frame_output(const app::CycleInput& in, const app::CycleOutput& out,
+                                  const app::Controller& ctl, const LoopStats& loop) {
   Impl& m = *impl_;
   m.notifications += out.notifications.size();
+  // Events: every notification, and each change of mode, faults and base state. A full ring
+  // loses the event but not its sequence number, so the watcher sees the gap.
+  const auto event = [&](link::EventKind kind, std::uint64_t value) {
+    LinkEvent e;
+    e.seq = ++m.event_seq;
+    e.frame = out.frame;
+    e.kind = static_cast<std::uint8_t>(kind);
+    e.value = value;
+    (void)m.events.try_push(e);
+  };
+  const auto base_state = static_cast<std::uint8_t>(ctl.base_status().state);
+  if (m.primed && out.telemetry.mode != m.prev_mode)
+    event(link::EventKind::kMode, out.telemetry.mode);
+  for (const app::Notification n : out.notifications) {
+    event(link::EventKind::kNotification, static_cast<std::uint64_t>(n));
+  }
+  if (m.primed && out.telemetry.fault_flags != m.prev_faults) {
+    event(link::EventKind::kFaults, out.telemetry.fault_flags);
+  }
+  if (m.primed && base_state != m.prev_base) event(link::EventKind::kBase, base_state);
+  m.primed = true;
+  m.prev_mode = out.telemetry.mode;
+  m.prev_faults = out.telemetry.fault_flags;
+  m.prev_base = base_state;
   if (m.placed) {
     Ack a;
     a.kind = m.placed_kind;
@@ -120,6 +164,10 @@ void HostLinkServer::frame_output(const app::CycleOutput& out, const app::Contro
   s.base_commands_sent = bs.commands_sent;
   s.base_frames_since_feedback = bs.frames_since_motion;
   s.base_standby_recoveries = bs.standby_recoveries;
+  s.base_v_x_mps = bs.measured.v_x_mps;
+  s.base_v_yaw_radps = bs.measured.v_yaw_radps;
+  s.lra_dq_max_radps = max_abs(in.lra.dq_radps);
+  s.fra_dq_max_radps = max_abs(in.fra.dq_radps);
   s.can_tx_dropped = bs.tx_dropped;
   const base::DecodeCounters& rc = ctl.base_rx_counters();
   s.can_rx_accepted = rc.accepted_only;
@@ -178,6 +226,8 @@ LinkCounters HostLinkServer::counters() const { return impl_->counters; }
 void HostLinkServer::Impl::drain() {
   Ack a;
   while (acks.try_pop(a)) on_ack(a);
+  LinkEvent e;
+  while (events.try_pop(e)) history.push(e);
   LinkSnapshot s;
   while (snapshots.try_pop(s)) {
     double values[core::kParamCount];
@@ -186,6 +236,17 @@ void HostLinkServer::Impl::drain() {
     std::memcpy(latest.values, values, sizeof values);
     take_values(s.frame, s.values);
   }
+}
+
+void link_server::EventHistory::push(const LinkEvent& ev) {
+  latest = ev.seq;
+  if (count == HostLinkServer::kEventHistory) {
+    e[head] = ev;  // overwrite the oldest
+    head = (head + 1) % HostLinkServer::kEventHistory;
+    return;
+  }
+  e[(head + count) % HostLinkServer::kEventHistory] = ev;
+  ++count;
 }
 
 void HostLinkServer::Impl::take_values(std::uint64_t frame, const double* values) {

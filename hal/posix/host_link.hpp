@@ -3,8 +3,13 @@
 // thread. The real-time loop touches it only through frame_input/frame_output, which move
 // fixed-size records through lock-free rings and never block, allocate or make system calls.
 //
-//   host --UDP--> server thread --commands ring--> frame_input  (CycleInput.params, force_mode)
-//   host <--UDP-- server thread <--acks, snapshots-- frame_output (CycleOutput.param_ack, stats)
+//   host --UDP--> server thread --commands ring--> frame_input  (CycleInput.params, force_mode,
+//                                                                keys)
+//   host <--UDP-- server thread <--acks, snapshots, events-- frame_output (param_ack, stats,
+//                                                            mode/notification/fault/base changes)
+//
+// The server thread keeps the last kEventHistory events with their sequence numbers for
+// `harmoni ctl watch`; `harmoni ctl recover` calls the world's Devices on the server thread.
 //
 // A `param set` becomes one ParamCommit placed into CycleInput.params at the next free frame
 // boundary; the firmware checks and applies it all or none and answers in CycleOutput.param_ack,
@@ -24,6 +29,8 @@
 #include "hal/socketcan/socketcan_bus.hpp"
 
 namespace harmoni::hal {
+
+class Devices;
 
 struct HostLinkConfig {
   std::string addr = "127.0.0.1";
@@ -58,6 +65,10 @@ struct LinkSnapshot {
   std::uint64_t can_rx_accepted = 0;
   std::uint32_t can_rx_unknown_id = 0;
   std::uint32_t can_rx_wrong_dlc = 0;
+  double base_v_x_mps = 0.0;  // the twist the base's 0x221 feedback reports
+  double base_v_yaw_radps = 0.0;
+  double lra_dq_max_radps = 0.0;  // the largest |dq| of each arm's joints in the frame's input
+  double fra_dq_max_radps = 0.0;
   bool has_bus = false;  // the HAL drives a SocketCAN interface
   CanStats bus;
   double values[core::kParamCount]{};
@@ -76,12 +87,26 @@ struct LinkCounters {
   std::uint64_t auth_refused = 0;
   std::uint64_t replays_refused = 0;
   std::uint64_t commands_accepted = 0;
+  std::uint64_t unanswered_small = 0;  // requests too short for even an error answer
+};
+
+// One change the real-time side saw, as `harmoni ctl watch` gets it.
+struct LinkEvent {
+  std::uint64_t seq = 0;  // 1, 2, ... in the order the real-time side saw them
+  std::uint64_t frame = 0;
+  std::uint8_t kind = 0;  // link::EventKind
+  std::uint64_t value = 0;
 };
 
 class HostLinkServer {
  public:
   static constexpr std::uint64_t kSnapshotDivider = 10;
-  static constexpr std::size_t kSessions = 16;
+  static constexpr std::size_t kSessions = 16;  // authenticated sessions
+  static constexpr std::size_t kEventHistory = 256;
+  // `recover` needs every arm's |dq| below this (or its state lost) and the base at standstill.
+  static constexpr double kStillArm_radps = 0.05;
+  static constexpr double kStillBase_mps = 0.01;
+  static constexpr double kStillBase_radps = 0.01;
 
   HostLinkServer();
   ~HostLinkServer();
@@ -94,13 +119,17 @@ class HostLinkServer {
   // Before start_thread only: takes the controller's frame and parameter values again (the init
   // frames after open() may have changed them).
   void sync(const app::Controller& ctl);
+  // Before start_thread only: the world's real devices (status lines, recover); null: none.
+  void set_devices(Devices* devices);
 
   // --- real-time side: wait-free ---
   // Places a staged command into the frame's input (a parameter commit only if the frame
   // carries none yet).
   void frame_input(app::CycleInput& in);
-  // Forwards the answer to a placed command and, every kSnapshotDivider frames, the status.
-  void frame_output(const app::CycleOutput& out, const app::Controller& ctl, const LoopStats& loop);
+  // Forwards the answer to a placed command, the frame's events (mode, notifications, faults,
+  // base state changes) and, every kSnapshotDivider frames, the status.
+  void frame_output(const app::CycleInput& in, const app::CycleOutput& out,
+                    const app::Controller& ctl, const LoopStats& loop);
 
   // --- non-real-time side ---
   // Waits up to timeout_ms for datagrams, answers them, forwards acknowledgements.

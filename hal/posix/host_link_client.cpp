@@ -70,7 +70,10 @@ std::string HostLinkClient::build(link::MsgType type, const std::vector<std::uin
   h.seq = ++seq_;
   std::vector<std::uint8_t> out(link::kMaxFrame);
   const bool sign = link::is_command(h.type) && key_ != nullptr;
-  const std::size_t n = link::encode_frame(h, payload.data(), payload.size(), sign ? key_ : nullptr,
+  // Every request is padded to a full payload, so no answer needs to be larger than its request.
+  std::vector<std::uint8_t> padded = payload;
+  if (padded.size() < link::kMaxPayload) padded.resize(link::kMaxPayload, 0);
+  const std::size_t n = link::encode_frame(h, padded.data(), padded.size(), sign ? key_ : nullptr,
                                            out.data(), out.size());
   if (n == 0) return "request too large for one frame";
   out.resize(n);
@@ -284,8 +287,57 @@ std::string HostLinkClient::param_set(const std::vector<core::ParamAssignment>& 
   out.reason = b;
   rd.str(b, sizeof b);
   out.note = b;
+  out.saved = static_cast<link::SaveStatus>(rd.u8());
+  rd.str(b, sizeof b);
+  out.save_error = b;
   if (!rd.ok()) return "malformed param set answer from " + endpoint_;
   return {};
+}
+
+std::string HostLinkClient::key(std::uint8_t keys, std::uint64_t& frame) {
+  LinkReply r;
+  const std::string e = request(MsgType::kKey, payload_of({keys}), r);
+  if (!e.empty()) return e;
+  if (r.is_error) return r.message;
+  core::ByteReader rd(r.payload.data(), r.payload.size());
+  (void)rd.u32();
+  frame = rd.u64();
+  return rd.ok() ? std::string() : "malformed key answer from " + endpoint_;
+}
+
+std::string HostLinkClient::recover(std::string& message) {
+  LinkReply r;
+  const std::string e = request(MsgType::kRecover, {}, r);
+  if (!e.empty()) return e;
+  if (r.is_error) return r.message;
+  core::ByteReader rd(r.payload.data(), r.payload.size());
+  const bool ok = rd.u8() != 0;
+  char b[256];
+  rd.str(b, sizeof b);
+  if (!rd.ok()) return "malformed recover answer from " + endpoint_;
+  message = b;
+  return ok ? std::string() : message;
+}
+
+std::string HostLinkClient::events(std::uint64_t since, std::uint64_t& latest,
+                                   std::vector<LinkEventView>& out) {
+  out.clear();
+  LinkReply r;
+  const std::string e = request(MsgType::kEvents, Pack().u64(since).bytes, r);
+  if (!e.empty()) return e;
+  if (r.is_error) return r.message;
+  core::ByteReader rd(r.payload.data(), r.payload.size());
+  latest = rd.u64();
+  const std::size_t n = rd.u8();
+  for (std::size_t i = 0; i < n && rd.ok(); ++i) {
+    LinkEventView v;
+    v.seq = rd.u64();
+    v.frame = rd.u64();
+    v.kind = static_cast<link::EventKind>(rd.u8());
+    v.value = rd.u64();
+    out.push_back(v);
+  }
+  return rd.ok() ? std::string() : "malformed events answer from " + endpoint_;
 }
 
 std::string HostLinkClient::mode_force(std::uint8_t mode, std::uint64_t& frame) {

@@ -37,6 +37,16 @@ struct ParamSetReply {
   core::ParamResult result;
   std::string reason;  // format_param_result's sentence, from the firmware
   std::string note;    // e.g. where the target saved it
+  link::SaveStatus saved = link::SaveStatus::kNotPersisted;
+  std::string save_error;  // why the save failed (saved == kFailed)
+};
+
+// One event of an `events` answer.
+struct LinkEventView {
+  std::uint64_t seq = 0;
+  std::uint64_t frame = 0;
+  link::EventKind kind = link::EventKind::kMode;
+  std::uint64_t value = 0;
 };
 
 struct LogChunk {
@@ -75,6 +85,12 @@ class HostLinkClient {
   std::string param_values(std::uint32_t& table_hash, std::vector<core::ParamAssignment>& out);
   std::string param_set(const std::vector<core::ParamAssignment>& items, ParamSetReply& out);
   std::string mode_force(std::uint8_t mode, std::uint64_t& frame);
+  // Operator keys (app::OperatorKey bits) into the next frame's input.
+  std::string key(std::uint8_t keys, std::uint64_t& frame);
+  // "" when the target's devices recovered (message: what it said), else why not.
+  std::string recover(std::string& message);
+  // The events after `since` the target still keeps (since = ~0: none) and its latest seq.
+  std::string events(std::uint64_t since, std::uint64_t& latest, std::vector<LinkEventView>& out);
   std::string log_info(std::uint64_t& size, bool& complete);
   std::string log_read(std::uint64_t offset, std::size_t max, LogChunk& out);
   std::string log_crc(std::uint64_t length, std::uint32_t& crc);

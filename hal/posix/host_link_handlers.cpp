@@ -4,18 +4,22 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
+#include <sodium.h>
 #include <sys/socket.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include "firmware/core/crc32.hpp"
 #include "firmware/modes/mode_machine.hpp"
+#include "hal/loop/world.hpp"
 #include "hal/posix/host_link_impl.hpp"
 
 namespace harmoni::hal {
@@ -33,8 +37,28 @@ using link_server::Session;
 
 }  // namespace
 
+std::size_t HostLinkServer::Impl::payload_room() const {
+  const std::size_t overhead = link::kHeaderSize + (cfg.key != nullptr ? kLinkMacBytes : 0) + 4;
+  if (answer_cap == SIZE_MAX) return link::kMaxPayload;
+  if (answer_cap <= overhead) return 0;
+  return std::min(link::kMaxPayload, answer_cap - overhead);
+}
+
 void HostLinkServer::Impl::send(const sockaddr_in& peer, const link::FrameHeader& req,
                                 std::uint8_t type, const std::uint8_t* payload, std::size_t len) {
+  if (len > payload_room()) {
+    // Never more bytes back than came in, for anyone without the key.
+    if (type == static_cast<std::uint8_t>(MsgType::kError)) {
+      ++counters.unanswered_small;
+      return;
+    }
+    send_error(peer, req, ErrorCode::kBadRequest,
+               std::string(link::msg_type_name(req.type)) + ": the answer (" + std::to_string(len) +
+                   " payload bytes) would be larger than the request (" +
+                   std::to_string(answer_cap) + " bytes): pad requests to " +
+                   std::to_string(link::kPaddedFrame) + " bytes as harmoni ctl does");
+    return;
+  }
   link::FrameHeader h = req;
   h.version = link::kVersion;
   h.type = type | link::kResponseBit;
@@ -48,13 +72,27 @@ void HostLinkServer::Impl::send(const sockaddr_in& peer, const link::FrameHeader
 
 void HostLinkServer::Impl::send_error(const sockaddr_in& peer, const link::FrameHeader& req,
                                       ErrorCode code, const std::string& msg) {
+  // An error is cut to what the request's size allows (u8 code, u8 length, the text).
+  const std::size_t room = payload_room();
+  if (room < 2) {
+    ++counters.unanswered_small;
+    return;
+  }
   std::uint8_t p[300];
-  const std::size_t n = link::encode_error(code, msg, p, sizeof p);
+  const std::size_t n =
+      link::encode_error(code, msg.substr(0, std::min<std::size_t>(room - 2, 255)), p, sizeof p);
   send(peer, req, static_cast<std::uint8_t>(MsgType::kError), p, n);
 }
 
 void HostLinkServer::Impl::handle(const std::uint8_t* buf, std::size_t n, const sockaddr_in& peer,
                                   bool log_complete) {
+  answer_cap = n;  // until the request proves it carries the key
+  dispatch(buf, n, peer, log_complete);
+  answer_cap = SIZE_MAX;
+}
+
+void HostLinkServer::Impl::dispatch(const std::uint8_t* buf, std::size_t n, const sockaddr_in& peer,
+                                    bool log_complete) {
   ++counters.requests;
   link::FrameView f;
   const link::DecodeStatus st = link::decode_frame(buf, n, f);
@@ -93,6 +131,9 @@ void HostLinkServer::Impl::handle(const std::uint8_t* buf, std::size_t n, const 
     case MsgType::kParamGet:
       on_param_get(f, peer);
       return;
+    case MsgType::kEvents:
+      on_events(f, peer);
+      return;
     case MsgType::kLogInfo:
     case MsgType::kLogRead:
     case MsgType::kLogCrc:
@@ -127,23 +168,32 @@ bool HostLinkServer::Impl::authenticate(const link::FrameView& f, const sockaddr
                    "the target was started with)");
     return false;
   }
-  Session* s = nullptr;
-  for (auto& e : sessions) {
-    if (e.nonce != 0 && e.nonce == f.h.session) s = &e;
-  }
-  const std::int64_t now = now_ms();
-  if (s == nullptr || now - s->last_used_ms > kSessionIdleMs) {
-    ++counters.auth_refused;
-    send_error(peer, f.h, ErrorCode::kStaleSession,
-               "unknown or expired session: say hello again (harmoni ctl does this itself)");
-    return false;
-  }
   if (!link::verify_frame(f, *cfg.key)) {
     ++counters.auth_refused;
     send_error(peer, f.h, ErrorCode::kBadMac,
                std::string(what) +
                    " refused: authentication failed, the key does not match the one "
                    "the target was started with (check --key)");
+    return false;
+  }
+  // The frame carries the key: its answer may be larger than it is.
+  answer_cap = SIZE_MAX;
+  const std::int64_t now = now_ms();
+  Session* s = nullptr;
+  for (auto& e : sessions) {
+    if (e.nonce != 0 && e.nonce == f.h.session) s = &e;
+  }
+  if (s != nullptr && now - s->last_used_ms > kSessionIdleMs) {
+    retired = std::max(retired, static_cast<std::uint32_t>(s->nonce >> 32));
+    *s = Session{};
+    s = nullptr;
+  } else if (s == nullptr && cookie_ok(f.h.session)) {
+    s = admit(f.h.session, now);
+  }
+  if (s == nullptr) {
+    ++counters.auth_refused;
+    send_error(peer, f.h, ErrorCode::kStaleSession,
+               "unknown or expired session: say hello again (harmoni ctl does this itself)");
     return false;
   }
   if (f.h.seq <= s->last_seq) {
@@ -158,16 +208,49 @@ bool HostLinkServer::Impl::authenticate(const link::FrameView& f, const sockaddr
   return true;
 }
 
-void HostLinkServer::Impl::on_hello(const link::FrameView& f, const sockaddr_in& peer) {
-  // A fresh nonce per hello: replays from an older session (or an older boot) never match.
+// A hello's nonce is a cookie: u32 issue counter, u32 keyed hash of it. It takes no slot, so a
+// flood of hellos evicts nobody; the session gets a slot with its first authenticated command.
+std::uint64_t HostLinkServer::Impl::make_cookie() {
+  const std::uint32_t n = ++cookies_issued;
+  std::uint8_t tag[crypto_shorthash_BYTES];
+  crypto_shorthash(tag, reinterpret_cast<const unsigned char*>(&n), sizeof n, cookie_key);
+  std::uint32_t t = 0;
+  std::memcpy(&t, tag, sizeof t);
+  return (static_cast<std::uint64_t>(n) << 32) | t;
+}
+
+bool HostLinkServer::Impl::cookie_ok(std::uint64_t nonce) const {
+  const auto n = static_cast<std::uint32_t>(nonce >> 32);
+  // A cookie at or below `retired` belonged to a session that lost its slot: admitting it again
+  // would restart its sequence numbers and let its old packets replay.
+  if (n == 0 || n > cookies_issued || n <= retired) return false;
+  std::uint8_t tag[crypto_shorthash_BYTES];
+  crypto_shorthash(tag, reinterpret_cast<const unsigned char*>(&n), sizeof n, cookie_key);
+  std::uint32_t t = 0;
+  std::memcpy(&t, tag, sizeof t);
+  return t == static_cast<std::uint32_t>(nonce);
+}
+
+Session* HostLinkServer::Impl::admit(std::uint64_t nonce, std::int64_t now) {
+  // A free slot, else the least recently used authenticated session's.
   Session* slot = &sessions[0];
   for (auto& e : sessions) {
+    if (e.nonce == 0) {
+      slot = &e;
+      break;
+    }
     if (e.last_used_ms < slot->last_used_ms) slot = &e;
   }
-  *slot = Session{random_u64(), 0, now_ms()};
+  if (slot->nonce != 0) retired = std::max(retired, static_cast<std::uint32_t>(slot->nonce >> 32));
+  *slot = Session{nonce, 0, now};
+  return slot;
+}
+
+void HostLinkServer::Impl::on_hello(const link::FrameView& f, const sockaddr_in& peer) {
+  // A fresh nonce per hello: replays from an older session (or an older boot) never match.
   std::uint8_t p[32];
   core::ByteWriter w(p, sizeof p);
-  w.u64(slot->nonce);
+  w.u64(make_cookie());
   w.u32(core::param_table_hash());
   w.u32(cfg.build_id);
   w.u8(cfg.key != nullptr ? 1 : 0);
@@ -227,21 +310,29 @@ void HostLinkServer::Impl::on_status(const link::FrameView& f, const sockaddr_in
   u64("link.auth_refused", counters.auth_refused);
   u64("link.replays_refused", counters.replays_refused);
   u64("link.commands_accepted", counters.commands_accepted);
+  u64("link.unanswered_small", counters.unanswered_small);
+  // The real devices' lines ("follower: stopped: <libfranka's text>; current_errors: ..."), cut
+  // to fit one entry.
+  if (devices != nullptr) {
+    for (const std::string& line : devices->status_lines()) {
+      all.push_back({"device", link::StatusKind::kText, 0, 0.0, line.substr(0, 200)});
+    }
+  }
   if (!r.ok() || start > all.size()) {
     send_error(peer, f.h, ErrorCode::kBadRequest,
                "status: start " + std::to_string(start) + " is past the " +
                    std::to_string(all.size()) + " entries");
     return;
   }
-  // u16 total u16 start u8 n, n x (str name, u8 kind, value)
+  // u16 total u16 start u8 n, n x (str name, u8 kind, value); a page fits the request's size.
   std::uint8_t p[link::kMaxPayload];
-  core::ByteWriter w(p, sizeof p);
+  core::ByteWriter w(p, payload_room());
   w.u16(static_cast<std::uint16_t>(all.size()));
   w.u16(static_cast<std::uint16_t>(start));
   w.u8(0);  // patched below
   std::size_t n = 0;
   for (std::size_t i = start; i < all.size() && n < 255; ++i) {
-    if (w.size() + link::status_entry_size(all[i]) > sizeof p) break;
+    if (w.size() + link::status_entry_size(all[i]) > payload_room()) break;
     link::encode_status_entry(w, all[i]);
     ++n;
   }
@@ -260,8 +351,9 @@ void HostLinkServer::Impl::on_param_list(const link::FrameView& f, const sockadd
     send_error(peer, f.h, ErrorCode::kBadRequest, "param list: bad start index");
     return;
   }
-  constexpr std::size_t kPerPage = (link::kMaxPayload - 16) / 10;
-  const std::size_t n = std::min(kPerPage, core::kParamCount - start);
+  const std::size_t room = payload_room();
+  const std::size_t per_page = room > 10 ? (room - 10) / 10 : 0;
+  const std::size_t n = std::min(per_page, core::kParamCount - start);
   std::uint8_t p[link::kMaxPayload];
   core::ByteWriter w(p, sizeof p);
   w.u32(core::param_table_hash());
@@ -323,6 +415,8 @@ void HostLinkServer::Impl::on_log(const link::FrameView& f, const sockaddr_in& p
       return;
     }
     if (want > link::kLogChunk) want = link::kLogChunk;
+    const std::size_t room = payload_room();
+    if (want + 23 > room) want = room > 23 ? room - 23 : 0;  // the request's size bounds it
     if (want > size - off) want = static_cast<std::size_t>(size - off);
     std::uint8_t chunk[link::kLogChunk];
     const ssize_t got = want ? ::pread(log_fd, chunk, want, static_cast<off_t>(off)) : 0;
@@ -365,7 +459,87 @@ void HostLinkServer::Impl::on_log(const link::FrameView& f, const sockaddr_in& p
   send(peer, f.h, f.h.type, p, w.size());
 }
 
+void HostLinkServer::Impl::on_events(const link::FrameView& f, const sockaddr_in& peer) {
+  // u64 since -> u64 latest u8 n, n x (u64 seq, u64 frame, u8 kind, u64 value)
+  core::ByteReader r(f.payload, f.payload_len);
+  const std::uint64_t since = r.u64();
+  if (!r.ok()) {
+    send_error(peer, f.h, ErrorCode::kBadRequest, "events: the request needs u64 since");
+    return;
+  }
+  std::uint8_t p[link::kMaxPayload];
+  core::ByteWriter w(p, sizeof p);
+  w.u64(history.latest);
+  w.u8(0);  // patched below
+  const std::size_t room = payload_room();
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < history.count && n < 255; ++i) {
+    const LinkEvent& e = history.at(i);
+    if (e.seq <= since) continue;
+    if (w.size() + link::kEventBytes > room) break;
+    w.u64(e.seq);
+    w.u64(e.frame);
+    w.u8(e.kind);
+    w.u64(e.value);
+    ++n;
+  }
+  p[8] = static_cast<std::uint8_t>(n);
+  send(peer, f.h, f.h.type, p, w.size());
+}
+
+std::string HostLinkServer::Impl::still_reason() const {
+  const LinkSnapshot& s = latest;
+  char b[160];
+  if (std::fabs(s.base_v_x_mps) >= kStillBase_mps ||
+      std::fabs(s.base_v_yaw_radps) >= kStillBase_radps) {
+    std::snprintf(b, sizeof b, "the base is moving (%.3f m/s, %.3f rad/s measured)", s.base_v_x_mps,
+                  s.base_v_yaw_radps);
+    return b;
+  }
+  const struct {
+    const char* name;
+    std::uint32_t lost;
+    double dq;
+  } arms[] = {{"leader", app::kFaultLraStateLost, s.lra_dq_max_radps},
+              {"follower", app::kFaultFraStateLost, s.fra_dq_max_radps}};
+  for (const auto& a : arms) {
+    if ((s.fault_flags & a.lost) == 0 && a.dq >= kStillArm_radps) {
+      std::snprintf(b, sizeof b,
+                    "the %s arm is moving (|dq| up to %.3f rad/s, still is below %.2f)", a.name,
+                    a.dq, kStillArm_radps);
+      return b;
+    }
+  }
+  return {};
+}
+
+void HostLinkServer::Impl::on_recover(const link::FrameView& f, const sockaddr_in& peer) {
+  if (!link::only_padding(f, 0)) {
+    send_error(peer, f.h, ErrorCode::kBadRequest, "recover: malformed request");
+    return;
+  }
+  if (devices == nullptr) {
+    send_error(peer, f.h, ErrorCode::kRefused, "nothing to recover: this run has no real devices");
+    return;
+  }
+  if (const std::string why = still_reason(); !why.empty()) {
+    send_error(peer, f.h, ErrorCode::kRefused,
+               "recover refused: " + why + "; recover only when everything is still");
+    return;
+  }
+  const std::string why = devices->recover();  // may block for seconds: the server thread only
+  std::uint8_t p[300];
+  core::ByteWriter w(p, sizeof p);
+  w.u8(why.empty() ? 1 : 0);
+  w.str(why.empty() ? "recovered" : why.c_str());
+  send(peer, f.h, f.h.type, p, w.size());
+}
+
 void HostLinkServer::Impl::on_command(const link::FrameView& f, const sockaddr_in& peer) {
+  if (static_cast<MsgType>(f.h.type) == MsgType::kRecover) {
+    on_recover(f, peer);
+    return;
+  }
   if (inflight.active) {
     send_error(peer, f.h, ErrorCode::kBusy, "another change is being applied; try again");
     return;
@@ -393,15 +567,28 @@ void HostLinkServer::Impl::on_command(const link::FrameView& f, const sockaddr_i
       a.value.type = static_cast<core::ParamType>(t);
       c.items.push_back(a);
     }
-  } else {
+  } else if (static_cast<MsgType>(f.h.type) == MsgType::kKey) {
+    c.kind = Command::kKey;
+    c.keys = r.u8();
+    if (c.keys == 0 || (c.keys & ~(app::kKeyGrasp | app::kKeyDrop)) != 0) {
+      send_error(peer, f.h, ErrorCode::kBadRequest, "key needs g (grasp) or o (drop)");
+      return;
+    }
+  } else if (static_cast<MsgType>(f.h.type) == MsgType::kModeForce) {
     c.kind = Command::kForce;
     c.force_mode = r.u8();
     if (c.force_mode != 1 && c.force_mode != 2) {
       send_error(peer, f.h, ErrorCode::kBadRequest, "mode force needs nav (1) or manip (2)");
       return;
     }
+  } else {
+    char msg[96];
+    std::snprintf(msg, sizeof msg, "unknown command type 0x%02x (harmoni and harmoni-fw differ?)",
+                  f.h.type);
+    send_error(peer, f.h, ErrorCode::kUnknownType, msg);
+    return;
   }
-  if (!r.ok() || r.remaining() != 0) {
+  if (!r.ok() || !link::only_padding(f, f.payload_len - r.remaining())) {
     send_error(peer, f.h, ErrorCode::kBadRequest,
                std::string(link::msg_type_name(f.h.type)) + ": malformed request");
     return;
@@ -423,19 +610,23 @@ void HostLinkServer::Impl::on_ack(const Ack& a) {
   core::ByteWriter w(p, sizeof p);
   w.u32(a.commit_id);
   w.u64(a.frame);
-  if (a.kind == Command::kForce) {
+  if (a.kind != Command::kParams) {
     send(inflight.peer, inflight.req, inflight.req.type, p, w.size());
     return;
   }
   char reason[256];
   core::format_param_result(a.result, reason, sizeof reason);
   std::string note;
+  std::string save_error;
+  auto saved = link::SaveStatus::kNotPersisted;
   if (a.result.ok() && !cfg.param_path.empty()) {
-    const std::string err = cfg.param_writer.save(cfg.param_path, a.values);
-    note = err.empty() ? "saved to " + cfg.param_path + " (seq " +
-                             std::to_string(cfg.param_writer.seq()) + ")"
-                       : "applied, but " + err;
-    if (!err.empty()) std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
+    save_error = cfg.param_writer.save(cfg.param_path, a.values);
+    saved = save_error.empty() ? link::SaveStatus::kSaved : link::SaveStatus::kFailed;
+    note =
+        save_error.empty()
+            ? "saved to " + cfg.param_path + " (seq " + std::to_string(cfg.param_writer.seq()) + ")"
+            : "applied on board, but it will not survive a restart: " + save_error;
+    if (!save_error.empty()) std::fprintf(stderr, "harmoni-fw: %s\n", save_error.c_str());
   }
   w.u8(static_cast<std::uint8_t>(a.result.status));
   w.u16(a.result.id);
@@ -443,6 +634,8 @@ void HostLinkServer::Impl::on_ack(const Ack& a) {
   w.f64(a.result.value);
   w.str(reason);
   w.str(note.c_str());
+  w.u8(static_cast<std::uint8_t>(saved));
+  w.str(save_error.c_str());
   send(inflight.peer, inflight.req, inflight.req.type, p, w.size());
 }
 

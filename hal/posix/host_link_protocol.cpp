@@ -29,10 +29,16 @@ const char* msg_type_name(std::uint8_t type) {
       return "log read";
     case MsgType::kLogCrc:
       return "log crc";
+    case MsgType::kEvents:
+      return "events";
     case MsgType::kParamSet:
       return "param set";
     case MsgType::kModeForce:
       return "mode force";
+    case MsgType::kKey:
+      return "key";
+    case MsgType::kRecover:
+      return "recover";
     case MsgType::kError:
       return "error";
   }
@@ -101,6 +107,14 @@ DecodeStatus decode_frame(const std::uint8_t* buf, std::size_t len, FrameView& o
   out.frame = buf;
   out.mac_covered = kHeaderSize + plen;
   return DecodeStatus::kOk;
+}
+
+bool only_padding(const FrameView& f, std::size_t used) {
+  if (used > f.payload_len) return false;
+  for (std::size_t i = used; i < f.payload_len; ++i) {
+    if (f.payload[i] != 0) return false;
+  }
+  return true;
 }
 
 bool verify_frame(const FrameView& f, const LinkKey& key) {

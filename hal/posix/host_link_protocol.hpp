@@ -28,9 +28,25 @@
 //   param set*  u8 n, n x (u16 id, u8 type, f64 value)
 //                                      -> u32 commit u64 frame u8 status u16 id u8 index
 //                                         f64 value str reason str note
+//   events      u64 since              -> u64 latest u8 n, n x (u64 seq, u64 frame, u8 EventKind,
+//                                         u64 value): the events after `since` that are still
+//                                         kept (since = ~0: none, only the latest seq)
+//   param set*  ...                       ... u8 saved (SaveStatus) str save_error
 //   mode force* u8 mode (1 nav, 2 manip) -> u32 commit u64 frame
+//   key*        u8 keys (OperatorKey bits) -> u32 commit u64 frame
+//   recover*    -                      -> u8 ok str message
 //   error       (answer only)          u8 ErrorCode str message
 // (* authenticated commands)
+//
+// No amplification: an answer to anything but an authenticated command is never larger than
+// the request it answers. The client pads every request to kPaddedFrame bytes (zeros after the
+// payload's fields, inside the payload), so every answer fits; a shorter request gets a shorter
+// answer (status and param list pages shrink to fit, an error message is cut to fit) or, when
+// not even an error fits, none at all.
+//
+// Sessions: the nonce a hello answers is a cookie (an issue counter and a keyed hash of it), so
+// a hello takes no slot on the target; a session gets one of the kSessions slots only with its
+// first authenticated command, and only another authenticated session can take that slot.
 #include <cstddef>
 #include <cstdint>
 #include <string>
@@ -41,11 +57,14 @@
 namespace harmoni::hal::link {
 
 inline constexpr std::uint16_t kMagic = 0x4C48;
-inline constexpr std::uint8_t kVersion = 2;  // 2: paged status, signed answers
+// 2: paged status, signed answers; 3: padded requests, events, key, recover, save status
+inline constexpr std::uint8_t kVersion = 3;
 inline constexpr std::uint8_t kFlagAuth = 0x01;
 inline constexpr std::size_t kHeaderSize = 2 + 1 + 1 + 1 + 8 + 8 + 2;
 inline constexpr std::size_t kMaxPayload = 1400;
 inline constexpr std::size_t kMaxFrame = kHeaderSize + kMaxPayload + kLinkMacBytes + 4;
+// Every request the client sends is this long (its payload padded with zeros).
+inline constexpr std::size_t kPaddedFrame = kHeaderSize + kMaxPayload + 4;
 inline constexpr std::size_t kLogChunk = 1024;  // log bytes per LogRead answer
 inline constexpr std::uint16_t kDefaultPort = 47800;
 
@@ -57,8 +76,11 @@ enum class MsgType : std::uint8_t {
   kLogInfo = 0x05,
   kLogRead = 0x06,
   kLogCrc = 0x07,
+  kEvents = 0x08,
   kParamSet = 0x20,  // commands from here on: authenticated
   kModeForce = 0x21,
+  kKey = 0x22,
+  kRecover = 0x23,
   kError = 0x7F,
 };
 inline constexpr std::uint8_t kFirstCommand = 0x20;
@@ -80,6 +102,23 @@ enum class ErrorCode : std::uint8_t {
   kBusy,
   kNoAnswer,
   kNoLog,
+  kRefused,  // the command is understood but refused now (recover while moving)
+};
+
+// What an `events` answer carries: a change the real-time side saw, with its frame.
+enum class EventKind : std::uint8_t {
+  kMode = 1,          // value: the new modes::Mode
+  kNotification = 2,  // value: app::Notification
+  kFaults = 3,        // value: the new fault flags
+  kBase = 4,          // value: the new base::BaseState
+};
+inline constexpr std::size_t kEventBytes = 8 + 8 + 1 + 8;
+
+// Whether a param set's accepted change reached the parameter file.
+enum class SaveStatus : std::uint8_t {
+  kNotPersisted = 0,  // the target runs without --params
+  kSaved = 1,
+  kFailed = 2,  // applied on board, but it will not survive a restart
 };
 
 struct FrameHeader {
@@ -114,6 +153,8 @@ std::size_t encode_frame(const FrameHeader& h, const std::uint8_t* payload, std:
                          const LinkKey* key, std::uint8_t* out, std::size_t cap);
 DecodeStatus decode_frame(const std::uint8_t* buf, std::size_t len, FrameView& out);
 bool verify_frame(const FrameView& f, const LinkKey& key);
+// True if the payload's bytes from `used` on are the client's zero padding.
+bool only_padding(const FrameView& f, std::size_t used);
 
 // Payload of an Error frame: u8 code, str message.
 std::size_t encode_error(ErrorCode code, const std::string& message, std::uint8_t* out,

@@ -51,6 +51,12 @@ std::string TargetLink::load(const LinkOptions& opt, const LinkSay& say) {
   if (!opt.link.empty()) {
     std::string err;
     if (!link::parse_endpoint(opt.link, addr_, port_, err)) return "--link: " + err;
+    // Beyond loopback anyone who can reach the port can read the status and watch: say so.
+    if (addr_.rfind("127.", 0) != 0 && !opt.link_public) {
+      return "--link " + addr_ +
+             " serves the host link beyond this machine (anyone who reaches the port can read "
+             "the status and watch); give --link-public as well to confirm, or use 127.0.0.1";
+    }
   }
   if (!opt.key_path.empty()) {
     const std::string err = key_.load(opt.key_path);

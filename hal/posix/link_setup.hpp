@@ -16,10 +16,11 @@
 namespace harmoni::hal {
 
 struct LinkOptions {
-  std::string link;         // "ADDR:PORT"; empty: no host link
-  std::string key_path;     // empty: the link is read-only
-  std::string params_path;  // empty: parameters are not persisted
-  std::string log_path;     // served by `harmoni log download`; empty: none
+  std::string link;          // "ADDR:PORT"; empty: no host link
+  std::string key_path;      // empty: the link is read-only
+  std::string params_path;   // empty: parameters are not persisted
+  std::string log_path;      // served by `harmoni log download`; empty: none
+  bool link_public = false;  // --link-public: a non-loopback --link address is meant
 };
 
 // A line for the operator: kind "warning" or "info".

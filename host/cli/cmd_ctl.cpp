@@ -3,7 +3,7 @@
 //   harmoni ctl [--link ADDR:PORT] [--key FILE] [--json] [--timeout MS] COMMAND ...
 //     param list | param get NAME | param set NAME VALUE [NAME VALUE ...]
 //     param diff FILE | param save FILE | param load FILE
-//     status | mode force nav|manip | keygen FILE
+//     status | watch | mode force nav|manip | key o|g | recover | keygen FILE
 #include <algorithm>
 #include <cerrno>
 #include <cinttypes>
@@ -17,12 +17,14 @@
 #include <string>
 #include <vector>
 
+#include "firmware/app/cycle_io.hpp"
 #include "firmware/core/params.hpp"
 #include "hal/common/atomic_file.hpp"
 #include "hal/posix/cli_args.hpp"
 #include "hal/posix/host_link_client.hpp"
 #include "hal/posix/host_link_key.hpp"
 #include "host/cli/commands.hpp"
+#include "host/cli/ctl_watch.hpp"
 #include "host/cli/json_out.hpp"
 #include "host/cli/param_toml.hpp"
 
@@ -42,7 +44,10 @@ constexpr const char* kCommands =
     "  param save FILE                  write the target's values as TOML\n"
     "  param load FILE                  apply a TOML file's changed values, all or none\n"
     "  status                           frame, mode, faults, task timing, log and link counters\n"
+    "  watch                            mode changes, notifications, faults, base state, live\n"
     "  mode force nav|manip             maintenance: force the mode\n"
+    "  key o|g                          the operator's key: g grasp, o drop (open)\n"
+    "  recover                          restart the real devices after a reflex (all still)\n"
     "  keygen FILE                      write a new random shared key (mode 0600)\n"
     "--link defaults to 127.0.0.1:47800; commands that change anything need --key.\n"
     "A VALUE such as -.5 ('-' and no digit) goes after '--': param set NAME -- -.5";
@@ -185,14 +190,19 @@ struct Ctl {
       err("refused, nothing changed: " + r.reason);
       return 1;
     }
+    // Applied on board but not saved: it is lost at the next start, and the exit status says so.
+    const bool lost = r.saved == hal::link::SaveStatus::kFailed;
     if (json) {
       Json changed = Json::object();
       for (const auto& a : items) {
         const core::ParamDef* d = core::find_param(a.id);
         changed[d->name] = json_value(*d, a.value.value);
       }
-      print_json({{"ok", true}, {"frame", r.frame}, {"changed", changed}, {"note", r.note}});
-      return 0;
+      Json j = {{"ok", true}, {"frame", r.frame}, {"changed", changed}, {"note", r.note}};
+      j["persisted"] = r.saved == hal::link::SaveStatus::kSaved;
+      if (lost) j["error"] = "the change will not survive a restart: " + r.save_error;
+      print_json(j);
+      return lost ? 1 : 0;
     }
     std::printf("applied at frame %" PRIu64 ":", r.frame);
     for (const auto& a : items) {
@@ -200,6 +210,12 @@ struct Ctl {
       std::printf(" %s = %s", d->name, param_toml_value(*d, a.value.value).c_str());
     }
     std::printf("\n");
+    if (lost) {
+      err("the change is applied on board but will not survive a restart: the target could not "
+          "save it (" +
+          r.save_error + ")");
+      return 1;
+    }
     if (!r.note.empty()) std::printf("%s\n", r.note.c_str());
     return 0;
   }
@@ -348,10 +364,14 @@ struct Ctl {
       return 1;
     }
     if (json) {
-      // Counters as integers, measurements to 3 decimals (not finite: null), text as strings.
+      // Counters as integers, measurements to 3 decimals (not finite: null), text as strings;
+      // the real devices' lines as the array "devices".
       Json j = Json::object();
+      Json devices = Json::array();
       for (const auto& s : st) {
-        if (s.kind == hal::link::StatusKind::kU64) {
+        if (s.name == "device") {
+          devices.push_back(s.text);
+        } else if (s.kind == hal::link::StatusKind::kU64) {
           j[s.name] = s.u;
         } else if (s.kind == hal::link::StatusKind::kF64) {
           j[s.name] = rounded(s.f, 3);
@@ -359,6 +379,7 @@ struct Ctl {
           j[s.name] = s.text;
         }
       }
+      j["devices"] = devices;
       print_json(j);
       return 0;
     }
@@ -375,6 +396,39 @@ struct Ctl {
       } else {
         std::printf("%-28s %s\n", s.name.c_str(), val.c_str());
       }
+    }
+    return 0;
+  }
+
+  int send_key(const std::string& k) {
+    const std::uint8_t keys = k == "g" ? app::kKeyGrasp : app::kKeyDrop;
+    std::uint64_t frame = 0;
+    const std::string e = client.key(keys, frame);
+    if (!e.empty()) {
+      if (json) print_json({{"ok", false}, {"error", e}});
+      err(e);
+      return 1;
+    }
+    if (json) {
+      print_json({{"ok", true}, {"key", k}, {"frame", frame}});
+    } else {
+      std::printf("key %s delivered to the controller at frame %" PRIu64 "\n", k.c_str(), frame);
+    }
+    return 0;
+  }
+
+  int recover() {
+    std::string message;
+    const std::string e = client.recover(message);
+    if (!e.empty()) {
+      if (json) print_json({{"ok", false}, {"error", e}});
+      err(e);
+      return 1;
+    }
+    if (json) {
+      print_json({{"ok", true}, {"message", message}});
+    } else {
+      std::printf("%s\n", message.c_str());
     }
     return 0;
   }
@@ -465,9 +519,15 @@ int cmd_ctl(int argc, char** argv) {
       err(unknown_param(args[2]));
       return 2;
     }
-  } else if (is(2, "param", "list") || is(1, "status")) {
-    if (args.size() != (args[0] == "status" ? 1u : 2u)) {
+  } else if (is(2, "param", "list") || is(1, "status") || is(1, "watch") || is(1, "recover")) {
+    if (args.size() != (args[0] == "param" ? 2u : 1u)) {
       err("too many arguments");
+      return 2;
+    }
+  } else if (is(1, "key")) {
+    if (args.size() != 2 || (args[1] != "o" && args[1] != "g")) {
+      err("key takes o (drop) or g (grasp)" +
+          (args.size() == 2 ? ", not '" + args[1] + "'" : std::string()));
       return 2;
     }
   } else if (is(2, "mode", "force")) {
@@ -485,6 +545,9 @@ int cmd_ctl(int argc, char** argv) {
   const int rc = c.connect(need_params);
   if (rc != 0) return rc;
   if (args[0] == "status") return c.status();
+  if (args[0] == "watch") return ctl_watch(c.client, c.json);
+  if (args[0] == "key") return c.send_key(args[1]);
+  if (args[0] == "recover") return c.recover();
   if (args[0] == "mode") return c.mode_force(args[2]);
   if (args[1] == "list") return c.param_list();
   if (args[1] == "get") return c.param_get(args[2]);

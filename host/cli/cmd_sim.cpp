@@ -21,7 +21,7 @@ constexpr const char* kDescription =
     "harmoni sim: the paper's task in simulation.\n"
     "  harmoni sim [--scenario NAME|FILE] [--condition haptic|no-haptic|distraction] [--seed N]\n"
     "              [--log FILE] [--trace FILE] [--base-can IFACE] [--json] [--quiet]\n"
-    "              [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n"
+    "              [--link ADDR:PORT [--link-public] [--key FILE]] [--params FILE] [--linger S]\n"
     "              [--realtime|--fast] [--max-time S] [--robot FILE]\n"
     "  harmoni sim [--scenario NAME|FILE] --write-map FILE.yaml\n";
 
@@ -130,6 +130,8 @@ int cmd_sim(int argc, char** argv) {
   app.add_option("--link", opt.link.link,
                  "serve the host link as harmoni-fw does (UDP; port 0 picks a free one)")
       ->type_name("ADDR:PORT");
+  app.add_flag("--link-public", opt.link.link_public,
+               "confirm a --link address beyond loopback (e.g. 0.0.0.0)");
   app.add_option("--key", opt.link.key_path,
                  "the link's shared key (commands that change anything need it)")
       ->type_name("FILE");
