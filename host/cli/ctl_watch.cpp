@@ -66,6 +66,27 @@ std::string event_line(const hal::LinkEventView& e) {
   return head + event_text(e);
 }
 
+std::vector<WatchLine> watch_step(std::uint64_t& since, std::uint64_t latest,
+                                  const std::vector<hal::LinkEventView>& events) {
+  std::vector<WatchLine> lines;
+  const auto missed = [&](std::uint64_t n) {
+    lines.push_back(WatchLine{Json{{"missed", n}}, std::to_string(n) + " events missed"});
+  };
+  for (const auto& ev : events) {
+    if (ev.seq <= since) continue;  // an answer to an earlier poll, seen already
+    if (ev.seq > since + 1) missed(ev.seq - since - 1);
+    lines.push_back(
+        WatchLine{Json{{"frame", ev.frame}, {"kind", kind_name(ev.kind)}, {"text", event_text(ev)}},
+                  event_line(ev)});
+    since = ev.seq;
+  }
+  if (events.empty() && latest > since) {
+    missed(latest - since);  // the target no longer keeps any of them
+    since = latest;
+  }
+  return lines;
+}
+
 int ctl_watch(hal::HostLinkClient& client, bool json) {
   g_watch_stop = 0;
   struct sigaction sa {};
@@ -109,21 +130,7 @@ int ctl_watch(hal::HostLinkClient& client, bool json) {
     if (g_watch_stop != 0) break;
     e = client.events(since, latest, events);
     if (!e.empty()) break;
-    for (const auto& ev : events) {
-      if (ev.seq > since + 1) {
-        const std::uint64_t missed = ev.seq - since - 1;
-        say({{"missed", missed}}, std::to_string(missed) + " events missed");
-      }
-      say({{"frame", ev.frame}, {"kind", kind_name(ev.kind)}, {"text", event_text(ev)}},
-          event_line(ev));
-      since = ev.seq;
-    }
-    if (events.empty() && latest > since) {
-      // The target no longer keeps any of them.
-      const std::uint64_t missed = latest - since;
-      say({{"missed", missed}}, std::to_string(missed) + " events missed");
-      since = latest;
-    }
+    for (const WatchLine& l : watch_step(since, latest, events)) say(l.json, l.text);
   }
   if (g_watch_stop != 0) return 0;
   std::fprintf(stderr, "harmoni ctl: watch: the link went silent: %s\n", e.c_str());

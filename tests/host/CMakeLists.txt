@@ -10,10 +10,14 @@ target_link_libraries(harmoni_link_tests PRIVATE harmoni_test_support)
 gtest_discover_tests(harmoni_link_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
 if(HARMONI_BUILD_HOST)
-  # Pure parts of the CLI on their own: the report's SVG plotting kit, the parameter files.
-  add_executable(harmoni_host_cli_tests svg_plot_test.cpp param_toml_test.cpp
-    ${PROJECT_SOURCE_DIR}/host/cli/svg_plot.cpp ${PROJECT_SOURCE_DIR}/host/cli/param_toml.cpp)
-  target_link_libraries(harmoni_host_cli_tests PRIVATE harmoni_test_support)
+  # Pure parts of the CLI on their own: the report's SVG plotting kit, the parameter files,
+  # ctl watch's lines.
+  add_executable(harmoni_host_cli_tests svg_plot_test.cpp param_toml_test.cpp ctl_watch_test.cpp
+    ${PROJECT_SOURCE_DIR}/host/cli/svg_plot.cpp ${PROJECT_SOURCE_DIR}/host/cli/param_toml.cpp
+    ${PROJECT_SOURCE_DIR}/host/cli/ctl_watch.cpp)
+  find_package(nlohmann_json CONFIG REQUIRED)
+  target_link_libraries(harmoni_host_cli_tests PRIVATE harmoni_test_support
+                                                       nlohmann_json::nlohmann_json)
   gtest_discover_tests(harmoni_host_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
   add_executable(harmoni_host_e2e_tests host_e2e_test.cpp host_tools_test.cpp cli_args_test.cpp

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "firmware/core/crc32.hpp"
+#include "hal/posix/host_link_impl.hpp"
 #include "hal/posix/host_link_key.hpp"
 
 namespace harmoni::hal {
@@ -176,6 +177,30 @@ TEST(LinkKeyFile, KeygenWritesALoadableKeyAndRefusesToOverwrite) {
   LinkKey k;
   EXPECT_EQ(k.load(p), "");
   EXPECT_NE(write_new_key(p).find("refusing to overwrite"), std::string::npos);
+}
+
+TEST(HostLinkPadding, OnlyZeroBytesAfterTheFieldsCountAsPadding) {
+  std::uint8_t payload[8] = {1, 2, 0, 0, 0, 0, 0, 0};
+  link::FrameView f;
+  f.payload = payload;
+  f.payload_len = sizeof payload;
+  EXPECT_TRUE(link::only_padding(f, 2));
+  EXPECT_TRUE(link::only_padding(f, 8));
+  EXPECT_FALSE(link::only_padding(f, 1));
+  EXPECT_FALSE(link::only_padding(f, 9));
+  payload[7] = 1;
+  EXPECT_FALSE(link::only_padding(f, 2));
+}
+
+TEST(HostLinkEvents, TheHistoryKeepsTheNewestEventsInOrderAndCountsOnPastThem) {
+  link_server::EventHistory h;
+  const std::size_t n = HostLinkServer::kEventHistory + 44;
+  for (std::uint64_t seq = 1; seq <= n; ++seq) h.push({seq, seq * 10, 1, seq});
+  ASSERT_EQ(h.count, HostLinkServer::kEventHistory);
+  EXPECT_EQ(h.latest, n);
+  EXPECT_EQ(h.at(0).seq, 45u);  // 1..44 overwritten
+  for (std::size_t i = 1; i < h.count; ++i) EXPECT_EQ(h.at(i).seq, h.at(i - 1).seq + 1);
+  EXPECT_EQ(h.at(h.count - 1).seq, n);
 }
 
 }  // namespace
