@@ -1,7 +1,8 @@
 #pragma once
-// Private to the host link's two files: the state the real-time half (host_link.cpp: the frame
+// Private to the host link's files: the state the real-time half (host_link.cpp: the frame
 // hooks, the server thread, the rings) and the request handlers (host_link_handlers.cpp: one
-// function per request type, authentication, sessions, log download) share.
+// function per request type, log download; host_link_sessions.cpp: authentication, sessions,
+// events, recovery) share.
 #include <netinet/in.h>
 
 #include <chrono>
