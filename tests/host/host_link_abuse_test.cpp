@@ -113,8 +113,9 @@ TEST_P(LinkAbuse, AHelloFloodDoesNotEvictAuthenticatedSessions) {
   ASSERT_EQ(held.param_set({{d->id, {d->type, d->def}}}, pr), "");
   ASSERT_TRUE(pr.result.ok()) << pr.reason;
 
-  // Padded hellos in bursts (about 10,000 a second: 16 slots would turn over every 2 ms) that
-  // stay below what one socket buffer holds, so the test is about sessions, not packet loss.
+  // Padded hellos in bursts of 32, the next burst once the target answered this one (or after
+  // 100 ms): as fast as the target takes them, but never more than one socket buffer holds, so
+  // the test is about sessions, not about packets lost to a full buffer on a loaded machine.
   std::atomic<bool> stop{false};
   std::atomic<long> sent{0};
   std::thread flood([&] {
@@ -123,9 +124,8 @@ TEST_P(LinkAbuse, AHelloFloodDoesNotEvictAuthenticatedSessions) {
     while (!stop.load()) {
       for (int i = 0; i < 32; ++i) raw.send(hello);
       sent += 32;
-      while (raw.answer(0) > 0) {
+      for (int got = 0; got < 32 && raw.answer(100) > 0; ++got) {
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(3));
     }
   });
   while (sent.load() < 500) std::this_thread::sleep_for(std::chrono::milliseconds(1));
