@@ -85,6 +85,15 @@ bool HostLinkServer::Impl::authenticate(const link::FrameView& f, const sockaddr
 // A hello's nonce is a cookie: u32 issue counter, u32 keyed hash of it. It takes no slot, so a
 // flood of hellos evicts nobody; the session gets a slot with its first authenticated command.
 std::uint64_t HostLinkServer::Impl::make_cookie() {
+  static_assert(sizeof cookie_key == crypto_shorthash_KEYBYTES, "the cookie key is SipHash's");
+  if (cookies_issued == UINT32_MAX) {
+    // The counter is spent (4e9 hellos): a new cookie key, and every session says hello again
+    // (harmoni ctl does that by itself), rather than a wrap that `retired` would refuse forever.
+    randombytes_buf(cookie_key, sizeof cookie_key);
+    cookies_issued = 0;
+    retired = 0;
+    for (auto& e : sessions) e = Session{};
+  }
   const std::uint32_t n = ++cookies_issued;
   std::uint8_t tag[crypto_shorthash_BYTES];
   crypto_shorthash(tag, reinterpret_cast<const unsigned char*>(&n), sizeof n, cookie_key);

@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -155,6 +156,38 @@ TEST_P(LinkAbuse, AHelloFloodDoesNotEvictAuthenticatedSessions) {
   ASSERT_EQ(held.param_set({{d->id, {d->type, d->def}}}, pr), "");
   EXPECT_TRUE(pr.result.ok()) << pr.reason;
   EXPECT_EQ(status_value(held, "link.auth_refused"), 0u);
+}
+
+TEST_P(LinkAbuse, ASessionPushedOutByAuthenticatedOnesCannotBeReplayedBackIn) {
+  Target fw(GetParam());
+  ASSERT_TRUE(fw.start(60, "--key " + key_)) << fw.output();
+  const core::ParamDef* d = core::find_param("base.max_accel");
+  ASSERT_NE(d, nullptr);
+  hal::LinkKey key;
+  ASSERT_EQ(key.load(key_), "");
+  // The first session's command, then 16 more authenticated sessions: the first loses its slot.
+  std::vector<std::unique_ptr<hal::HostLinkClient>> clients;
+  for (int i = 0; i <= 16; ++i) {
+    clients.push_back(std::make_unique<hal::HostLinkClient>());
+    ASSERT_EQ(clients.back()->open(fw.endpoint()), "");
+    clients.back()->set_key(&key);
+    hal::ParamSetReply pr;
+    ASSERT_EQ(clients.back()->param_set({{d->id, {d->type, d->def}}}, pr), "");
+    ASSERT_TRUE(pr.result.ok()) << pr.reason;
+  }
+  const std::vector<std::uint8_t> old = clients.front()->last_sent();
+  link::FrameView v;
+  ASSERT_EQ(link::decode_frame(old.data(), old.size(), v), link::DecodeStatus::kOk);
+  hal::HostLinkClient raw;
+  ASSERT_EQ(raw.open(fw.endpoint()), "");
+  hal::LinkReply reply;
+  ASSERT_EQ(raw.send_raw(old, v.h.seq, reply), "");
+  ASSERT_TRUE(reply.is_error);  // not admitted again with its sequence numbers starting over
+  EXPECT_EQ(reply.code, link::ErrorCode::kStaleSession) << reply.message;
+  // Its owner says hello again by itself and carries on.
+  hal::ParamSetReply pr;
+  ASSERT_EQ(clients.front()->param_set({{d->id, {d->type, d->def}}}, pr), "");
+  EXPECT_TRUE(pr.result.ok()) << pr.reason;
 }
 
 TEST_P(LinkAbuse, AnswersToUnauthenticatedRequestsAreNeverLargerThanTheRequest) {
