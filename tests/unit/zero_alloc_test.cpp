@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "firmware/app/controller.hpp"
+#include "hal/posix/host_link.hpp"
 #include "hal/replay/synthetic_input.hpp"
 #include "tests/support/alloc_guard.hpp"
 
@@ -55,6 +56,35 @@ TEST(ZeroAlloc, HundredThousandFramesAfterInitAllocateNothing) {
   // The run exercised the paths that could allocate: notifications and log records happened.
   EXPECT_GT(notifications, 0u);
   EXPECT_GT(log_bytes, 0u);
+}
+
+// The host link's real-time hooks: placing commands, acknowledgements, status snapshots and
+// the event ring (mode, notification, fault and base changes) allocate nothing either.
+TEST(ZeroAlloc, TheHostLinksFrameHooksAllocateNothing) {
+  constexpr int kFrames = 20000;
+  auto ctl = std::make_unique<app::Controller>();
+  auto in = std::make_unique<app::CycleInput>();
+  auto out = std::make_unique<app::CycleOutput>();
+  hal::SyntheticInput gen(7);
+  auto server = std::make_unique<hal::HostLinkServer>();
+  hal::HostLinkConfig cfg;
+  cfg.port = 0;
+  ASSERT_EQ(server->open(std::move(cfg), *ctl), "");
+  std::uint64_t notifications = 0;
+
+  test::alloc_guard_reset();
+  for (int f = 0; f < kFrames; ++f) {
+    gen.next(*in);
+    server->frame_input(*in);
+    ctl->step(*in, *out);
+    server->frame_output(*in, *out, *ctl, {});
+    notifications += out->notifications.size();
+  }
+  const auto c = test::alloc_guard_counts();
+
+  EXPECT_EQ(c.total(), 0u) << "news " << c.news << " deletes " << c.deletes << " mallocs "
+                           << c.mallocs << " frees " << c.frees;
+  EXPECT_GT(notifications, 0u);  // events were pushed (and the ring ran full: nobody drains it)
 }
 
 TEST(ZeroAlloc, WritingTheMapIntoTheLogAllocatesNothing) {
