@@ -39,11 +39,11 @@ constexpr const char* kDescription =
     "  harmoni-fw --jitter-test SECONDS\n"
     "  harmoni-fw --replay TRACE [--log FILE]\n"
     "  harmoni-fw --synthetic SECONDS [--seed N] [--log FILE]\n"
-    "             [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n"
+    "             [--link ADDR:PORT [--link-public] [--key FILE]] [--params FILE] [--linger S]\n"
     "  harmoni-fw --check FILE\n"
     "  harmoni-fw --robot FILE [--scenario NAME|FILE] [--seed N] [--log FILE] [--trace FILE]\n"
-    "             [--max-time S] [--link ADDR:PORT [--key FILE]] [--params FILE] [--linger S]\n"
-    "             [--enforce-rt]\n";
+    "             [--max-time S] [--link ADDR:PORT [--link-public] [--key FILE]] [--params FILE]\n"
+    "             [--linger S] [--enforce-rt]\n";
 
 volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
@@ -55,6 +55,7 @@ struct SyntheticOptions {
   std::string key_path;
   std::string params_path;
   double linger_s = 0.0;
+  bool link_public = false;
 };
 
 void print_setup(const harmoni::hal::RtSetup& s) {
@@ -103,7 +104,7 @@ int synthetic(double seconds, const SyntheticOptions& opt) {
   lo.pacing = harmoni::hal::Pacing::kRealTime;
   lo.max_frames = static_cast<std::uint64_t>(seconds * 1000.0);
   lo.log_path = opt.log_path;
-  lo.link = {opt.link, opt.key_path, opt.params_path, {}};
+  lo.link = {opt.link, opt.key_path, opt.params_path, {}, opt.link_public};
   lo.say = harmoni::hal::print_say("harmoni-fw", stdout);
   lo.linger_s = opt.linger_s;
   lo.stop = [] { return g_stop != 0; };
@@ -170,6 +171,8 @@ int main(int argc, char** argv) {
   auto* link =
       app.add_option("--link", opt.link, "serve the host link (UDP; port 0 picks a free one)")
           ->type_name("ADDR:PORT");
+  auto* link_public = app.add_flag("--link-public", opt.link_public,
+                                   "confirm a --link address beyond loopback (e.g. 0.0.0.0)");
   auto* key = app.add_option("--key", opt.key_path, "shared key for commands that change anything")
                   ->type_name("FILE");
   auto* params = app.add_option("--params", opt.params_path,
@@ -206,8 +209,9 @@ int main(int argc, char** argv) {
   const std::size_t modes = jitter->count() + replay_opt->count() + synth->count() +
                             check_opt->count() + robot_opt->count();
   if (modes > 1) {
-    std::fprintf(stderr, "harmoni-fw: give only one of --jitter-test, --replay, --synthetic, "
-                         "--check, --robot\n");
+    std::fprintf(stderr,
+                 "harmoni-fw: give only one of --jitter-test, --replay, --synthetic, "
+                 "--check, --robot\n");
     return 2;
   }
   if (modes == 0) {
@@ -216,15 +220,15 @@ int main(int argc, char** argv) {
                  "SECONDS, --check FILE or --robot FILE ('harmoni-fw --help' describes them)\n");
     return 2;
   }
-  if ((link->count() + key->count() + params->count() + linger->count()) > 0 &&
+  if ((link->count() + link_public->count() + key->count() + params->count() + linger->count()) >
+          0 &&
       synth->count() + robot_opt->count() == 0) {
     std::fprintf(stderr,
-                 "harmoni-fw: --link, --key, --params and --linger go with --synthetic or "
-                 "--robot\n");
+                 "harmoni-fw: --link, --link-public, --key, --params and --linger go with "
+                 "--synthetic or --robot\n");
     return 2;
   }
-  if ((scenario_opt->count() + trace_opt->count() + max_time->count() + enforce_rt->count()) >
-          0 &&
+  if ((scenario_opt->count() + trace_opt->count() + max_time->count() + enforce_rt->count()) > 0 &&
       robot_opt->count() == 0) {
     std::fprintf(stderr,
                  "harmoni-fw: --scenario, --trace, --max-time and --enforce-rt go with --robot\n");
@@ -233,7 +237,7 @@ int main(int argc, char** argv) {
   if (robot_opt->count() > 0) {
     ro.seed = opt.seed;
     ro.log_path = opt.log_path;
-    ro.link = {opt.link, opt.key_path, opt.params_path, {}};
+    ro.link = {opt.link, opt.key_path, opt.params_path, {}, opt.link_public};
     ro.linger_s = opt.linger_s;
     ro.stop = [] { return g_stop != 0; };
     std::signal(SIGINT, on_signal);

@@ -1,5 +1,6 @@
-// The host link's request handlers (server thread only): authentication and sessions, status,
-// parameters, commands and their answers, log download. The real-time half is host_link.cpp.
+// The host link's request handlers (server thread only): answers no larger than the request,
+// status, parameters, commands and their answers, log download. Sessions, events and recovery
+// are host_link_sessions.cpp; the real-time half is host_link.cpp.
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
@@ -8,14 +9,17 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <vector>
 
 #include "firmware/core/crc32.hpp"
 #include "firmware/modes/mode_machine.hpp"
+#include "hal/loop/world.hpp"
 #include "hal/posix/host_link_impl.hpp"
 
 namespace harmoni::hal {
@@ -33,8 +37,28 @@ using link_server::Session;
 
 }  // namespace
 
+std::size_t HostLinkServer::Impl::payload_room() const {
+  const std::size_t overhead = link::kHeaderSize + (cfg.key != nullptr ? kLinkMacBytes : 0) + 4;
+  if (answer_cap == SIZE_MAX) return link::kMaxPayload;
+  if (answer_cap <= overhead) return 0;
+  return std::min(link::kMaxPayload, answer_cap - overhead);
+}
+
 void HostLinkServer::Impl::send(const sockaddr_in& peer, const link::FrameHeader& req,
                                 std::uint8_t type, const std::uint8_t* payload, std::size_t len) {
+  if (len > payload_room()) {
+    // Never more bytes back than came in, for anyone without the key.
+    if (type == static_cast<std::uint8_t>(MsgType::kError)) {
+      ++counters.unanswered_small;
+      return;
+    }
+    send_error(peer, req, ErrorCode::kBadRequest,
+               std::string(link::msg_type_name(req.type)) + ": the answer (" + std::to_string(len) +
+                   " payload bytes) would be larger than the request (" +
+                   std::to_string(answer_cap) + " bytes): pad requests to " +
+                   std::to_string(link::kPaddedFrame) + " bytes as harmoni ctl does");
+    return;
+  }
   link::FrameHeader h = req;
   h.version = link::kVersion;
   h.type = type | link::kResponseBit;
@@ -48,13 +72,27 @@ void HostLinkServer::Impl::send(const sockaddr_in& peer, const link::FrameHeader
 
 void HostLinkServer::Impl::send_error(const sockaddr_in& peer, const link::FrameHeader& req,
                                       ErrorCode code, const std::string& msg) {
+  // An error is cut to what the request's size allows (u8 code, u8 length, the text).
+  const std::size_t room = payload_room();
+  if (room < 2) {
+    ++counters.unanswered_small;
+    return;
+  }
   std::uint8_t p[300];
-  const std::size_t n = link::encode_error(code, msg, p, sizeof p);
+  const std::size_t n =
+      link::encode_error(code, msg.substr(0, std::min<std::size_t>(room - 2, 255)), p, sizeof p);
   send(peer, req, static_cast<std::uint8_t>(MsgType::kError), p, n);
 }
 
 void HostLinkServer::Impl::handle(const std::uint8_t* buf, std::size_t n, const sockaddr_in& peer,
                                   bool log_complete) {
+  answer_cap = n;  // until the request proves it carries the key
+  dispatch(buf, n, peer, log_complete);
+  answer_cap = SIZE_MAX;
+}
+
+void HostLinkServer::Impl::dispatch(const std::uint8_t* buf, std::size_t n, const sockaddr_in& peer,
+                                    bool log_complete) {
   ++counters.requests;
   link::FrameView f;
   const link::DecodeStatus st = link::decode_frame(buf, n, f);
@@ -93,6 +131,9 @@ void HostLinkServer::Impl::handle(const std::uint8_t* buf, std::size_t n, const 
     case MsgType::kParamGet:
       on_param_get(f, peer);
       return;
+    case MsgType::kEvents:
+      on_events(f, peer);
+      return;
     case MsgType::kLogInfo:
     case MsgType::kLogRead:
     case MsgType::kLogCrc:
@@ -106,72 +147,6 @@ void HostLinkServer::Impl::handle(const std::uint8_t* buf, std::size_t n, const 
       return;
     }
   }
-}
-
-bool HostLinkServer::Impl::authenticate(const link::FrameView& f, const sockaddr_in& peer) {
-  const char* what = link::msg_type_name(f.h.type);
-  if (cfg.key == nullptr) {
-    ++counters.auth_refused;
-    send_error(
-        peer, f.h, ErrorCode::kNoKey,
-        std::string(what) +
-            " refused: this target (harmoni-fw or harmoni sim) was started without --key, so "
-            "nothing can be changed over the link");
-    return false;
-  }
-  if (f.mac == nullptr) {
-    ++counters.auth_refused;
-    send_error(peer, f.h, ErrorCode::kNeedsAuth,
-               std::string(what) +
-                   " changes the target and must be authenticated: give --key FILE (the key "
-                   "the target was started with)");
-    return false;
-  }
-  Session* s = nullptr;
-  for (auto& e : sessions) {
-    if (e.nonce != 0 && e.nonce == f.h.session) s = &e;
-  }
-  const std::int64_t now = now_ms();
-  if (s == nullptr || now - s->last_used_ms > kSessionIdleMs) {
-    ++counters.auth_refused;
-    send_error(peer, f.h, ErrorCode::kStaleSession,
-               "unknown or expired session: say hello again (harmoni ctl does this itself)");
-    return false;
-  }
-  if (!link::verify_frame(f, *cfg.key)) {
-    ++counters.auth_refused;
-    send_error(peer, f.h, ErrorCode::kBadMac,
-               std::string(what) +
-                   " refused: authentication failed, the key does not match the one "
-                   "the target was started with (check --key)");
-    return false;
-  }
-  if (f.h.seq <= s->last_seq) {
-    ++counters.replays_refused;
-    send_error(peer, f.h, ErrorCode::kReplay,
-               "replayed or stale packet refused: sequence number " + std::to_string(f.h.seq) +
-                   " is not above the last accepted " + std::to_string(s->last_seq));
-    return false;
-  }
-  s->last_seq = f.h.seq;
-  s->last_used_ms = now;
-  return true;
-}
-
-void HostLinkServer::Impl::on_hello(const link::FrameView& f, const sockaddr_in& peer) {
-  // A fresh nonce per hello: replays from an older session (or an older boot) never match.
-  Session* slot = &sessions[0];
-  for (auto& e : sessions) {
-    if (e.last_used_ms < slot->last_used_ms) slot = &e;
-  }
-  *slot = Session{random_u64(), 0, now_ms()};
-  std::uint8_t p[32];
-  core::ByteWriter w(p, sizeof p);
-  w.u64(slot->nonce);
-  w.u32(core::param_table_hash());
-  w.u32(cfg.build_id);
-  w.u8(cfg.key != nullptr ? 1 : 0);
-  send(peer, f.h, f.h.type, p, w.size());
 }
 
 void HostLinkServer::Impl::on_status(const link::FrameView& f, const sockaddr_in& peer) {
@@ -227,21 +202,29 @@ void HostLinkServer::Impl::on_status(const link::FrameView& f, const sockaddr_in
   u64("link.auth_refused", counters.auth_refused);
   u64("link.replays_refused", counters.replays_refused);
   u64("link.commands_accepted", counters.commands_accepted);
+  u64("link.unanswered_small", counters.unanswered_small);
+  // The real devices' lines ("follower: stopped: <libfranka's text>; current_errors: ..."), cut
+  // to fit one entry.
+  if (devices != nullptr) {
+    for (const std::string& line : devices->status_lines()) {
+      all.push_back({"device", link::StatusKind::kText, 0, 0.0, line.substr(0, 200)});
+    }
+  }
   if (!r.ok() || start > all.size()) {
     send_error(peer, f.h, ErrorCode::kBadRequest,
                "status: start " + std::to_string(start) + " is past the " +
                    std::to_string(all.size()) + " entries");
     return;
   }
-  // u16 total u16 start u8 n, n x (str name, u8 kind, value)
+  // u16 total u16 start u8 n, n x (str name, u8 kind, value); a page fits the request's size.
   std::uint8_t p[link::kMaxPayload];
-  core::ByteWriter w(p, sizeof p);
+  core::ByteWriter w(p, payload_room());
   w.u16(static_cast<std::uint16_t>(all.size()));
   w.u16(static_cast<std::uint16_t>(start));
   w.u8(0);  // patched below
   std::size_t n = 0;
   for (std::size_t i = start; i < all.size() && n < 255; ++i) {
-    if (w.size() + link::status_entry_size(all[i]) > sizeof p) break;
+    if (w.size() + link::status_entry_size(all[i]) > payload_room()) break;
     link::encode_status_entry(w, all[i]);
     ++n;
   }
@@ -260,8 +243,9 @@ void HostLinkServer::Impl::on_param_list(const link::FrameView& f, const sockadd
     send_error(peer, f.h, ErrorCode::kBadRequest, "param list: bad start index");
     return;
   }
-  constexpr std::size_t kPerPage = (link::kMaxPayload - 16) / 10;
-  const std::size_t n = std::min(kPerPage, core::kParamCount - start);
+  const std::size_t room = payload_room();
+  const std::size_t per_page = room > 10 ? (room - 10) / 10 : 0;
+  const std::size_t n = std::min(per_page, core::kParamCount - start);
   std::uint8_t p[link::kMaxPayload];
   core::ByteWriter w(p, sizeof p);
   w.u32(core::param_table_hash());
@@ -323,6 +307,8 @@ void HostLinkServer::Impl::on_log(const link::FrameView& f, const sockaddr_in& p
       return;
     }
     if (want > link::kLogChunk) want = link::kLogChunk;
+    const std::size_t room = payload_room();
+    if (want + 23 > room) want = room > 23 ? room - 23 : 0;  // the request's size bounds it
     if (want > size - off) want = static_cast<std::size_t>(size - off);
     std::uint8_t chunk[link::kLogChunk];
     const ssize_t got = want ? ::pread(log_fd, chunk, want, static_cast<off_t>(off)) : 0;
@@ -366,6 +352,10 @@ void HostLinkServer::Impl::on_log(const link::FrameView& f, const sockaddr_in& p
 }
 
 void HostLinkServer::Impl::on_command(const link::FrameView& f, const sockaddr_in& peer) {
+  if (static_cast<MsgType>(f.h.type) == MsgType::kRecover) {
+    on_recover(f, peer);
+    return;
+  }
   if (inflight.active) {
     send_error(peer, f.h, ErrorCode::kBusy, "another change is being applied; try again");
     return;
@@ -393,15 +383,28 @@ void HostLinkServer::Impl::on_command(const link::FrameView& f, const sockaddr_i
       a.value.type = static_cast<core::ParamType>(t);
       c.items.push_back(a);
     }
-  } else {
+  } else if (static_cast<MsgType>(f.h.type) == MsgType::kKey) {
+    c.kind = Command::kKey;
+    c.keys = r.u8();
+    if (c.keys == 0 || (c.keys & ~(app::kKeyGrasp | app::kKeyDrop)) != 0) {
+      send_error(peer, f.h, ErrorCode::kBadRequest, "key needs g (grasp) or o (drop)");
+      return;
+    }
+  } else if (static_cast<MsgType>(f.h.type) == MsgType::kModeForce) {
     c.kind = Command::kForce;
     c.force_mode = r.u8();
     if (c.force_mode != 1 && c.force_mode != 2) {
       send_error(peer, f.h, ErrorCode::kBadRequest, "mode force needs nav (1) or manip (2)");
       return;
     }
+  } else {
+    char msg[96];
+    std::snprintf(msg, sizeof msg, "unknown command type 0x%02x (harmoni and harmoni-fw differ?)",
+                  f.h.type);
+    send_error(peer, f.h, ErrorCode::kUnknownType, msg);
+    return;
   }
-  if (!r.ok() || r.remaining() != 0) {
+  if (!r.ok() || !link::only_padding(f, f.payload_len - r.remaining())) {
     send_error(peer, f.h, ErrorCode::kBadRequest,
                std::string(link::msg_type_name(f.h.type)) + ": malformed request");
     return;
@@ -423,19 +426,23 @@ void HostLinkServer::Impl::on_ack(const Ack& a) {
   core::ByteWriter w(p, sizeof p);
   w.u32(a.commit_id);
   w.u64(a.frame);
-  if (a.kind == Command::kForce) {
+  if (a.kind != Command::kParams) {
     send(inflight.peer, inflight.req, inflight.req.type, p, w.size());
     return;
   }
   char reason[256];
   core::format_param_result(a.result, reason, sizeof reason);
   std::string note;
+  std::string save_error;
+  auto saved = link::SaveStatus::kNotPersisted;
   if (a.result.ok() && !cfg.param_path.empty()) {
-    const std::string err = cfg.param_writer.save(cfg.param_path, a.values);
-    note = err.empty() ? "saved to " + cfg.param_path + " (seq " +
-                             std::to_string(cfg.param_writer.seq()) + ")"
-                       : "applied, but " + err;
-    if (!err.empty()) std::fprintf(stderr, "harmoni-fw: %s\n", err.c_str());
+    save_error = cfg.param_writer.save(cfg.param_path, a.values);
+    saved = save_error.empty() ? link::SaveStatus::kSaved : link::SaveStatus::kFailed;
+    note =
+        save_error.empty()
+            ? "saved to " + cfg.param_path + " (seq " + std::to_string(cfg.param_writer.seq()) + ")"
+            : "applied on board, but it will not survive a restart: " + save_error;
+    if (!save_error.empty()) std::fprintf(stderr, "harmoni-fw: %s\n", save_error.c_str());
   }
   w.u8(static_cast<std::uint8_t>(a.result.status));
   w.u16(a.result.id);
@@ -443,6 +450,8 @@ void HostLinkServer::Impl::on_ack(const Ack& a) {
   w.f64(a.result.value);
   w.str(reason);
   w.str(note.c_str());
+  w.u8(static_cast<std::uint8_t>(saved));
+  w.str(save_error.c_str());
   send(inflight.peer, inflight.req, inflight.req.type, p, w.size());
 }
 

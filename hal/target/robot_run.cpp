@@ -5,10 +5,10 @@
 #include <cinttypes>
 #include <condition_variable>
 #include <cstdlib>
+#include <memory>
 #include <mutex>
 #include <thread>
 #include <vector>
-#include <memory>
 
 #include "firmware/app/controller.hpp"
 #include "firmware/base/hunter_frames.hpp"
@@ -84,7 +84,8 @@ void print_loss(std::FILE* out, const char* arm, const StateLoss& l) {
   std::fprintf(out, "%s state lost: last good state at frame %" PRIu64 ", lost at %" PRIu64, arm,
                l.last_good_frame, l.lost_frame);
   if (l.base_zero) {
-    std::fprintf(out, ", base command zero at %" PRIu64 " (%" PRIu64 " ms after the last good state)\n",
+    std::fprintf(out,
+                 ", base command zero at %" PRIu64 " (%" PRIu64 " ms after the last good state)\n",
                  l.base_zero_frame, l.base_zero_frame - l.last_good_frame);
   } else {
     std::fprintf(out, ", the base command never went to zero\n");
@@ -133,11 +134,13 @@ class HilFaults {
       const auto t0 = std::chrono::steady_clock::now();
       for (const Fault& f : faults_) {
         std::unique_lock<std::mutex> lk(m_);
-        if (cv_.wait_until(lk, t0 + std::chrono::duration<double>(f.at_s), [this] { return stop_; }))
+        if (cv_.wait_until(lk, t0 + std::chrono::duration<double>(f.at_s),
+                           [this] { return stop_; }))
           return;
         if (f.kind == "reflex") {
           franka_standin::inject_control_exception(
-              f.address, "libfranka: Move command aborted: motion aborted by reflex! [\"joint_reflex\"]",
+              f.address,
+              "libfranka: Move command aborted: motion aborted by reflex! [\"joint_reflex\"]",
               "joint_reflex");
         } else {
           franka_standin::inject_network_exception(f.address, "libfranka: UDP receive: Timeout");
@@ -293,8 +296,8 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
                ", resyncs %" PRIu64 ")%s\n",
                task.completed ? "completed" : "not completed",
                task.base_collisions + task.arm_collisions, task.base_collisions,
-               task.arm_collisions, task.min_clearance_m, task.steps, task.late_steps,
-               task.resyncs, task.unstable ? "  MuJoCo unstable" : "");
+               task.arm_collisions, task.min_clearance_m, task.steps, task.late_steps, task.resyncs,
+               task.unstable ? "  MuJoCo unstable" : "");
   if (!task.completed && !r.stopped && lo.max_frames == 0) status = 1;
   franka_standin::install_bench(nullptr);
 #endif

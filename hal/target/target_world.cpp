@@ -51,9 +51,9 @@ std::string TargetWorld::init(app::Controller& ctl, TraceInit& init) {
   return {};
 }
 
-void TargetWorld::read_arm(FrankaArm& arm, ArmTrack& t, std::uint64_t frame,
-                           std::uint64_t now_ns, AgeHistogram& ages,
-                           std::uint64_t& fresh, std::uint64_t& nonfinite, app::ArmState& out) {
+void TargetWorld::read_arm(FrankaArm& arm, ArmTrack& t, std::uint64_t frame, std::uint64_t now_ns,
+                           AgeHistogram& ages, std::uint64_t& fresh, std::uint64_t& nonfinite,
+                           app::ArmState& out) {
   // The core reads the state every frame, fresh or not: between fresh states it gets the last
   // good one again, marked stale.
   out = t.last_good;

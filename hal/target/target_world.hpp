@@ -75,8 +75,8 @@ class TargetWorld : public World, public Devices {
     app::ArmState last_good;
   };
   void read_arm(FrankaArm& arm, ArmTrack& t, std::uint64_t frame, std::uint64_t now_ns,
-                AgeHistogram& ages,
-                std::uint64_t& fresh, std::uint64_t& nonfinite, app::ArmState& out);
+                AgeHistogram& ages, std::uint64_t& fresh, std::uint64_t& nonfinite,
+                app::ArmState& out);
 
   TargetParts parts_;
   ArmTrack lra_, fra_;

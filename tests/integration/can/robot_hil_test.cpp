@@ -33,7 +33,8 @@ std::string sibling(const char* name) {
 
 // The shipped robot file with the Hunter on the test's CAN interface.
 std::string robot_file() {
-  std::string text = test::read_file(std::string(HARMONI_SOURCE_DIR) + "/hal/robot/hunter-panda.toml");
+  std::string text =
+      test::read_file(std::string(HARMONI_SOURCE_DIR) + "/hal/robot/hunter-panda.toml");
   const std::string from = "can = \"can0\"";
   const auto at = text.find(from);
   if (at == std::string::npos) return "";
@@ -105,8 +106,8 @@ TEST(RobotHil, TheFollowersLoopKilledMidNavigationStopsTheBaseAndRecoversOnComma
   test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "120"},
                   dir + "/hil_emu2.out");
   // The reflex 8 s in: the base is driving (it starts within about 2 s).
-  test::Child fw({"env", "HARMONI_HIL_FAULTS=follower-reflex@8", h.fw, "--robot", h.robot,
-                  "--link", "127.0.0.1:" + std::to_string(port), "--key", key, "--max-time", "30"},
+  test::Child fw({"env", "HARMONI_HIL_FAULTS=follower-reflex@8", h.fw, "--robot", h.robot, "--link",
+                  "127.0.0.1:" + std::to_string(port), "--key", key, "--max-time", "30"},
                  dir + "/hil_fw2.out");
   ASSERT_TRUE(fw.started());
   // After the reflex: the follower's loop has ended with libfranka's text and its errors.
@@ -189,9 +190,9 @@ std::string run_with_flood(const Hil& h, int port, bool flood, const std::string
   const std::string dir = test::scratch_dir();
   test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "40"},
                   dir + "/" + name + "_emu.out");
-  test::Child fw({h.fw, "--robot", h.robot, "--link", "127.0.0.1:" + std::to_string(port),
-                  "--max-time", "10"},
-                 dir + "/" + name + ".out");
+  test::Child fw(
+      {h.fw, "--robot", h.robot, "--link", "127.0.0.1:" + std::to_string(port), "--max-time", "10"},
+      dir + "/" + name + ".out");
   std::atomic<bool> stop{false};
   std::thread flooder;
   std::uint64_t sent = 0;
