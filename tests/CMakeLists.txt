@@ -27,6 +27,7 @@ add_executable(harmoni_unit_tests
   unit/cycle_codec_test.cpp
   unit/determinism_test.cpp
   unit/hal_posix_test.cpp
+  unit/file_io_test.cpp
   unit/frame_loop_test.cpp
   unit/robot_description_test.cpp
 )

@@ -73,6 +73,14 @@ bool LogRecordWriter::write_param_snapshot(const ParamStore& params, std::size_t
   return finish_record(w, len_, dropped_);
 }
 
+bool LogRecordWriter::write_end() {
+  ByteWriter w(buf_ + len_, cap_ - len_);
+  w.u8(static_cast<std::uint8_t>(RecordKind::End));
+  w.u8(0);
+  w.u16(0);
+  return finish_record(w, len_, dropped_);
+}
+
 bool LogRecordWriter::write_dropout(std::uint64_t first_frame, std::uint32_t lost) {
   ByteWriter w(buf_ + len_, cap_ - len_);
   w.u8(static_cast<std::uint8_t>(RecordKind::Dropout));

@@ -9,7 +9,10 @@
 // kinds: 'F' format (msg name, then per field: name, unit, type), 'P' parameter snapshot
 // (u16 n, then id, name, value per parameter; the snapshot may span several 'P' records), 'D' data
 // (u64 frame, then the fields in format order), 'X' dropout (u64 first_frame, u32 frames whose
-// records were lost). A data record never appears before its format.
+// records were lost), 'E' end (empty body; version 2: the writer's last record, written when it
+// closes the log, so a log cut at a block boundary does not read as complete). A data record
+// never appears before its format. Version 1 logs (before the end record) are still read; they
+// end at the end of the file.
 #include <cstddef>
 #include <cstdint>
 
@@ -35,14 +38,21 @@ struct LogFormat {
 };
 
 inline constexpr char kLogMagic[8] = {'H', 'R', 'M', 'N', 'L', 'O', 'G', '\0'};
-inline constexpr std::uint16_t kLogVersion = 1;
+inline constexpr std::uint16_t kLogVersion = 2;
+inline constexpr std::uint16_t kLogVersionNoEndRecord = 1;
 inline constexpr std::uint16_t kBlockMagic = 0x4B42;
 inline constexpr std::size_t kLogHeaderSize = 8 + 2 + 4 + 4;
 inline constexpr std::size_t kBlockOverhead = 2 + 4 + 2 + 4;
 inline constexpr std::size_t kMaxBlockPayload = 4096;
 inline constexpr std::size_t kRecordHeaderSize = 4;
 
-enum class RecordKind : std::uint8_t { Format = 'F', Params = 'P', Data = 'D', Dropout = 'X' };
+enum class RecordKind : std::uint8_t {
+  Format = 'F',
+  Params = 'P',
+  Data = 'D',
+  Dropout = 'X',
+  End = 'E'
+};
 
 std::size_t field_size(FieldType t);
 
@@ -60,6 +70,8 @@ class LogRecordWriter {
   // as several records, each small enough for a block; readers append them).
   bool write_param_snapshot(const ParamStore& params, std::size_t first, std::size_t count);
   bool write_dropout(std::uint64_t first_frame, std::uint32_t lost);
+  // The end record: the last record of a complete log.
+  bool write_end();
 
   // A data record: fields are written in format order with the typed helpers.
   void begin_data(const LogFormat& f, std::uint64_t frame);

@@ -25,6 +25,10 @@ const char* log_status_text(LogStatus s) {
       return "block sequence number jumps (blocks missing)";
     case LogStatus::kBadRecord:
       return "malformed record inside a block";
+    case LogStatus::kNoEndRecord:
+      return "truncated: no end record (the log was cut or never closed)";
+    case LogStatus::kDataAfterEnd:
+      return "data after the end record";
   }
   return "?";
 }
@@ -74,9 +78,11 @@ bool LogReader::read_header(LogHeader& h) {
   h.version = rd.u16();
   h.build_id = rd.u32();
   h.param_table_hash = rd.u32();
-  if (!rd.ok() || std::memcmp(magic, kLogMagic, sizeof magic) != 0 || h.version != kLogVersion) {
+  if (!rd.ok() || std::memcmp(magic, kLogMagic, sizeof magic) != 0 ||
+      (h.version != kLogVersion && h.version != kLogVersionNoEndRecord)) {
     return fail(LogStatus::kBadHeader, 0);
   }
+  needs_end_ = h.version != kLogVersionNoEndRecord;
   pos_ = kLogHeaderSize;
   block_end_ = pos_;
   return true;
@@ -84,6 +90,7 @@ bool LogReader::read_header(LogHeader& h) {
 
 bool LogReader::load_block() {
   if (pos_ == len_) {
+    if (needs_end_) return fail(LogStatus::kNoEndRecord, pos_);
     status_ = LogStatus::kEnd;
     return false;
   }
@@ -121,8 +128,20 @@ bool LogReader::next(LogRecordView& r) {
   const std::uint8_t kind = rd.u8();
   const std::uint8_t id = rd.u8();
   const std::size_t blen = rd.u16();
-  const bool kind_ok = kind == 'F' || kind == 'P' || kind == 'D' || kind == 'X';
+  const bool kind_ok =
+      kind == 'F' || kind == 'P' || kind == 'D' || kind == 'X' || (kind == 'E' && needs_end_);
   if (!rd.ok() || !kind_ok || rd.remaining() < blen) return fail(LogStatus::kBadRecord, at);
+  if (kind == 'E') {
+    // The end: nothing may follow it, in its block or after.
+    const std::size_t after = rec_pos_ + kRecordHeaderSize + blen;
+    if (blen != 0 || after != payload_len_ || pos_ != len_) {
+      return fail(LogStatus::kDataAfterEnd, after != payload_len_ ? payload_off_ + after : pos_);
+    }
+    block_end_ = pos_;
+    have_block_ = false;
+    status_ = LogStatus::kEnd;
+    return false;
+  }
   r.kind = static_cast<RecordKind>(kind);
   r.msg_id = id;
   r.body = payload_ + rec_pos_ + kRecordHeaderSize;

@@ -54,6 +54,8 @@ enum class LogStatus : std::uint8_t {
   kBadBlockCrc,
   kBlockSeqGap,
   kBadRecord,
+  kNoEndRecord,   // version 2: the file ends without the end record (cut, or never closed)
+  kDataAfterEnd,  // bytes after the end record
 };
 
 const char* log_status_text(LogStatus s);
@@ -86,6 +88,7 @@ class LogReader {
   std::uint32_t seq_ = 0;
   std::size_t blocks_ = 0;
   bool have_block_ = false;
+  bool needs_end_ = true;  // version 2 and later end with an end record
   LogStatus status_ = LogStatus::kOk;
   std::size_t error_offset_ = 0;
 };

@@ -1,19 +1,24 @@
 #include "hal/loop/trace_file.hpp"
 
+#include <algorithm>
 #include <cstring>
-#include <fstream>
-#include <iterator>
 
 #include "firmware/app/cycle_codec.hpp"
 #include "firmware/core/byte_codec.hpp"
 #include "firmware/core/crc32.hpp"
 #include "hal/common/atomic_file.hpp"
+#include "hal/common/read_file.hpp"
 
 namespace harmoni::hal {
 namespace {
 
-constexpr char kTraceMagic[8] = {'H', 'R', 'M', 'N', 'T', 'R', 'C', '\0'};
+// Format 2 ("HRMNTR2"): the header and init section carry a CRC. Format 1 ("HRMNTRC", no CRC
+// over the map and goal) is refused: a damaged map would replay without a word.
+constexpr char kTraceMagic[8] = {'H', 'R', 'M', 'N', 'T', 'R', '2', '\0'};
+constexpr char kTraceMagicV1[8] = {'H', 'R', 'M', 'N', 'T', 'R', 'C', '\0'};
 constexpr std::size_t kTraceHeader = 8 + 2 + 4;
+// The smallest record: u32 length, an encoded input of at least one byte, u32 CRC.
+constexpr std::size_t kMinRecordBytes = 4 + 1 + 4;
 
 }  // namespace
 
@@ -59,6 +64,10 @@ std::vector<std::uint8_t> serialize_trace(const TraceWriter& w) {
     iw.bytes(map->cells.data(), cells);
   }
   out.insert(out.end(), ib.begin(), ib.begin() + static_cast<std::ptrdiff_t>(iw.size()));
+  std::uint8_t crc_b[4];
+  core::ByteWriter cw(crc_b, 4);
+  cw.u32(core::crc32(out.data(), out.size()));  // header and init section
+  out.insert(out.end(), crc_b, crc_b + 4);
   out.insert(out.end(), w.bytes().begin(), w.bytes().end());
   return out;
 }
@@ -76,6 +85,10 @@ std::string parse_trace(const std::vector<std::uint8_t>& bytes, Trace& out) {
   r.bytes(magic, 8);
   const std::uint16_t version = r.u16();
   const std::uint32_t count = r.u32();
+  if (r.ok() && std::memcmp(magic, kTraceMagicV1, 8) == 0) {
+    return "trace format 1 (no CRC over its map and goal) is no longer read: record it again "
+           "with this build (harmoni sim --trace, harmoni trace synth)";
+  }
   if (!r.ok() || std::memcmp(magic, kTraceMagic, 8) != 0) return "not a HARMONI input trace";
   if (version != app::kCycleCodecVersion) {
     return "trace codec version " + std::to_string(version) + ", this build reads version " +
@@ -105,7 +118,19 @@ std::string parse_trace(const std::vector<std::uint8_t>& bytes, Trace& out) {
     }
     out.init.map = map;
   }
-  out.frames.reserve(count);
+  const std::size_t init_end = r.pos();
+  const std::uint32_t init_crc = r.u32();
+  if (!r.ok() || init_crc != core::crc32(bytes.data(), init_end)) {
+    out.init = TraceInit{};
+    return "trace header or init section (map, goal) is damaged: CRC mismatch";
+  }
+  // The declared count against what the file can hold, before anything is allocated for it.
+  if (count > r.remaining() / kMinRecordBytes) {
+    return "trace header claims " + std::to_string(count) + " frames but the file holds at most " +
+           std::to_string(r.remaining() / kMinRecordBytes);
+  }
+  // Grown as frames decode: a count is only a claim until its frames are there.
+  out.frames.reserve(std::min<std::size_t>(count, 65536));
   for (std::uint32_t i = 0; i < count; ++i) {
     const std::size_t at = r.pos();
     const std::uint32_t len = r.u32();
@@ -132,10 +157,10 @@ std::string parse_trace(const std::vector<std::uint8_t>& bytes, Trace& out) {
 }
 
 std::string load_trace(const std::string& path, Trace& out) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return "cannot open trace '" + path + "': " + std::strerror(errno);
-  std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)),
-                                  std::istreambuf_iterator<char>());
+  std::vector<std::uint8_t> bytes;
+  if (std::string e = read_regular_file(path, kMaxTraceBytes, bytes); !e.empty()) {
+    return "trace: " + e;
+  }
   std::string err = parse_trace(bytes, out);
   return err.empty() ? err : path + ": " + err;
 }

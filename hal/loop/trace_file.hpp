@@ -2,9 +2,13 @@
 // Recorded input traces: every CycleInput of a run, so the same core can be fed the same frames
 // again (DESIGN §4, replay backend).
 //
-//   file   := "HRMNTRC\0" u16 codec_version u32 frame_count init record*
+//   file   := "HRMNTR2\0" u16 codec_version u32 frame_count init u32 crc32(header, init)
+//             record*                                       (trace format 2)
 //   init   := u8 flags (1: map, 2: goal) [goal: 3 f64] [map: i32 w, i32 h, 3 f64 (res, origin),
 //             w*h cells] — the Controller's init-time inputs, so a replay starts the same way
+// Format 1 ("HRMNTRC\0", no CRC over the header and init) is refused with a sentence saying so.
+// frame_count is checked against the file's length before anything is allocated for it, and a
+// trace file is read only up to kMaxTraceBytes.
 //   record := u32 len, encoded CycleInput (cycle_codec), u32 crc32(encoded)
 #include <cstdint>
 #include <memory>
@@ -15,6 +19,9 @@
 #include "firmware/nav/nav_types.hpp"
 
 namespace harmoni::hal {
+
+// The largest trace read: 4 GiB (harmoni trace synth's 10^7 frames are about 3.8 GB).
+inline constexpr std::size_t kMaxTraceBytes = std::size_t{4} << 30;
 
 // What the Controller was given at init (Controller::set_map / set_goal).
 struct TraceInit {

@@ -1,5 +1,7 @@
 #include "hal/posix/link_setup.hpp"
 
+#include <sys/stat.h>
+
 #include <cerrno>
 #include <chrono>
 #include <cinttypes>
@@ -10,6 +12,7 @@
 #include <vector>
 
 #include "hal/common/init_frames.hpp"
+#include "hal/common/read_file.hpp"
 #include "hal/posix/host_link_protocol.hpp"
 #include "hal/posix/log_writer.hpp"
 
@@ -57,6 +60,10 @@ std::string TargetLink::load(const LinkOptions& opt, const LinkSay& say) {
     if (!err.empty()) return err;
   }
   if (opt.params_path.empty()) return {};
+  if (struct stat st{}; ::stat(opt.params_path.c_str(), &st) == 0 && !S_ISREG(st.st_mode)) {
+    return "--params: '" + opt.params_path + "' is " + file_kind(st.st_mode) +
+           ", not a regular file";
+  }
   params_ = load_param_file(opt.params_path);
   for (const auto& n : params_.notes) say("warning", n);
   if (!params_.error.empty()) say("warning", params_.error);

@@ -9,6 +9,7 @@
 #include "firmware/core/crc32.hpp"
 #include "firmware/core/log_format.hpp"
 #include "firmware/core/params.hpp"
+#include "hal/common/atomic_file.hpp"
 
 namespace harmoni::hal {
 
@@ -22,8 +23,8 @@ LogFileWriter::~LogFileWriter() { (void)close(); }
 
 std::string LogFileWriter::open(const std::string& path, const app::Controller& controller,
                                 std::uint32_t build_id) {
-  file_ = std::fopen(path.c_str(), "wb");
-  if (file_ == nullptr) return "cannot create log '" + path + "': " + std::strerror(errno);
+  // In place, not through a temporary: `harmoni log download` reads the log while it grows.
+  if (std::string e = open_output_in_place(path, file_); !e.empty()) return "log: " + e;
   path_ = path;
   std::uint8_t hdr[core::kLogHeaderSize];
   const std::size_t n = core::encode_log_header(build_id, hdr, sizeof hdr);
@@ -121,6 +122,10 @@ std::string LogFileWriter::close() {
   }
   if (file_ == nullptr) return {};
   drain();
+  // The end record, last: a log without it reads as cut short.
+  std::uint8_t end[core::kRecordHeaderSize];
+  core::LogRecordWriter w(end, sizeof end);
+  if (!w.write_end() || !append_records(end, w.size())) write_error_ = true;
   flush_block();
   const bool ok = !write_error_ && std::fclose(file_) == 0;
   file_ = nullptr;

@@ -1,6 +1,7 @@
 #include "hal/posix/param_file.hpp"
 
 #include <fcntl.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -11,6 +12,7 @@
 
 #include "firmware/core/byte_codec.hpp"
 #include "firmware/core/crc32.hpp"
+#include "hal/common/read_file.hpp"
 
 namespace harmoni::hal {
 namespace {
@@ -215,10 +217,18 @@ std::vector<std::uint8_t> encode_param_copy(std::uint32_t seq, const double* val
 
 ParamFileLoad load_param_file(const std::string& path) {
   ParamFileLoad l;
-  const int fd = ::open(path.c_str(), O_RDONLY);
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC);  // a FIFO never blocks
   if (fd < 0) {
     if (errno != ENOENT)
       l.error = "cannot read parameter file '" + path + "': " + std::strerror(errno);
+    return l;
+  }
+  struct stat st {};
+  if (::fstat(fd, &st) != 0 || !S_ISREG(st.st_mode)) {
+    l.error = "parameter file '" + path + "' is " +
+              (::fstat(fd, &st) == 0 ? file_kind(st.st_mode) : std::string("unreadable")) +
+              ", not a regular file";
+    ::close(fd);
     return l;
   }
   l.found = true;

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "hal/common/read_file.hpp"
 #include "hal/robot/robot_fields.hpp"
 
 namespace harmoni::hal {
@@ -254,15 +255,13 @@ RobotLoad parse_robot(const std::string& text, const std::string& source) {
 }
 
 RobotLoad load_robot_file(const std::string& path) {
-  std::ifstream f(path);
-  if (!f) {
+  std::string text;
+  if (std::string e = read_regular_file(path, kMaxTextFileBytes, text); !e.empty()) {
     RobotLoad out;
-    out.error = "cannot open robot file '" + path + "': " + std::strerror(errno);
+    out.error = "robot file: " + e;
     return out;
   }
-  std::ostringstream text;
-  text << f.rdbuf();
-  return parse_robot(text.str(), path);
+  return parse_robot(text, path);
 }
 
 std::vector<std::string> robot_differences(const RobotDescription& a, const RobotDescription& b) {

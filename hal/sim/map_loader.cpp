@@ -9,6 +9,8 @@
 #include <sstream>
 #include <vector>
 
+#include "hal/common/read_file.hpp"
+
 namespace harmoni::hal {
 namespace {
 
@@ -206,22 +208,22 @@ MapLoadResult decode_pgm(const std::string& bytes, const MapYaml& meta, nav::Occ
 }
 
 MapLoadResult load_ros_map(const std::string& yaml_path, nav::OccupancyGrid& out) {
-  std::ifstream yf(yaml_path, std::ios::binary);
-  if (!yf) return fail("cannot open map file " + yaml_path);
-  std::stringstream ys;
-  ys << yf.rdbuf();
+  std::string ytext;
+  if (std::string e = read_regular_file(yaml_path, kMaxTextFileBytes, ytext); !e.empty()) {
+    return fail("map file: " + e);
+  }
   MapYaml meta;
-  if (auto r = parse_map_yaml(ys.str(), meta); !r.ok) return fail(yaml_path + ": " + r.error);
+  if (auto r = parse_map_yaml(ytext, meta); !r.ok) return fail(yaml_path + ": " + r.error);
   std::string image = meta.image;
   if (image.front() != '/') {
     const std::size_t slash = yaml_path.find_last_of('/');
     if (slash != std::string::npos) image = yaml_path.substr(0, slash + 1) + image;
   }
-  std::ifstream pf(image, std::ios::binary);
-  if (!pf) return fail(yaml_path + ": cannot open its image " + image);
-  std::stringstream ps;
-  ps << pf.rdbuf();
-  if (auto r = decode_pgm(ps.str(), meta, out); !r.ok) return fail(image + ": " + r.error);
+  std::string ptext;
+  if (std::string e = read_regular_file(image, kMaxTextFileBytes, ptext); !e.empty()) {
+    return fail(yaml_path + ": its image: " + e);
+  }
+  if (auto r = decode_pgm(ptext, meta, out); !r.ok) return fail(image + ": " + r.error);
   return {true, {}};
 }
 

@@ -7,6 +7,7 @@
 #include <iterator>
 #include <set>
 
+#include "hal/common/read_file.hpp"
 #include "hal/common/toml_fields.hpp"
 
 namespace harmoni::hal {
@@ -181,9 +182,10 @@ std::string parse_scenario(const std::string& text, const std::string& base_dir,
 }
 
 std::string load_scenario(const std::string& path, Scenario& out) {
-  std::ifstream f(path);
-  if (!f) return "cannot open scenario '" + path + "': " + std::strerror(errno);
-  const std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  std::string text;
+  if (std::string e = read_regular_file(path, kMaxTextFileBytes, text); !e.empty()) {
+    return "scenario: " + e;
+  }
   const auto slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);
   const std::string err = parse_scenario(text, dir, out);

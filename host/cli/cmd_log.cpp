@@ -85,6 +85,8 @@ int log_info(const std::string& path) {
   LogMap map;
   if (find_map(d, map)) {
     std::printf("  map: %s\n", map_summary(map).c_str());
+  } else if (!map.refused.empty()) {
+    std::printf("  map: %s\n", map.refused.c_str());
   } else {
     std::printf("  no map in this log\n");
   }
@@ -124,12 +126,42 @@ int log_info(const std::string& path) {
   return 0;
 }
 
+// A format name from the log as a file name: names in a file are data, never paths. Letters,
+// digits, '_' and '-' stay, every other byte becomes '_'; a name that is empty or starts with
+// '-' gets a leading '_'.
+std::string csv_file_stem(const char* name) {
+  std::string s;
+  for (const char* p = name; *p != '\0'; ++p) {
+    const unsigned char c = static_cast<unsigned char>(*p);
+    s += std::isalnum(c) || c == '_' || c == '-' ? static_cast<char>(c) : '_';
+  }
+  if (s.empty() || s[0] == '-') s.insert(s.begin(), '_');
+  return s;
+}
+
 int log_csv(const std::string& path, const std::string& dir) {
   Decoded d;
   const std::string e = decode(path, d);
   if (!e.empty()) {
     log_err(e);
     return 2;
+  }
+  // Every file name first, so two formats that come out as the same name (or as params.csv,
+  // dropouts.csv) are refused before anything is written.
+  std::map<std::string, std::string> stems{{"params", "the parameter snapshot"},
+                                           {"dropouts", "the dropout list"}};
+  std::map<int, std::string> file_of;
+  for (const auto& [id, pf] : d.formats) {
+    const std::string stem = csv_file_stem(pf.name);
+    const std::string who =
+        "message '" + std::string(pf.name) + "' (id " + std::to_string(id) + ")";
+    if (const auto it = stems.find(stem); it != stems.end()) {
+      log_err("'" + path + "': " + who + " would be written to " + stem + ".csv, as " + it->second +
+              " is: nothing written");
+      return 1;
+    }
+    stems.emplace(stem, who);
+    file_of[id] = stem + ".csv";
   }
   if (::mkdir(dir.c_str(), 0755) != 0 && errno != EEXIST) {
     log_err("cannot create '" + dir + "': " + std::strerror(errno));
@@ -154,7 +186,7 @@ int log_csv(const std::string& path, const std::string& dir) {
     return true;
   };
   for (const auto& [id, pf] : d.formats) {
-    const bool ok = write_csv(std::string(pf.name) + ".csv", [&, id = id, &pf = pf](std::FILE* f) {
+    const bool ok = write_csv(file_of[id], [&, id = id, &pf = pf](std::FILE* f) {
       // frame and t_s lead every file, unless the format carries its own t_s.
       bool own_t = false;
       for (std::uint8_t i = 0; i < pf.n_fields; ++i) own_t |= column_name(pf.fields[i]) == "t_s";
@@ -221,7 +253,10 @@ int log_download(const std::string& endpoint, int timeout_ms, const std::string&
   // Resume: the bytes already here must be the target's first bytes.
   std::uint64_t have = 0;
   std::uint32_t local_crc = 0;
-  if (std::FILE* f = std::fopen(out.c_str(), "rb")) {
+  // Only a regular file can be a partial copy (a FIFO is never opened for reading: no hang).
+  struct stat out_st {};
+  const bool resumable = ::stat(out.c_str(), &out_st) == 0 && S_ISREG(out_st.st_mode);
+  if (std::FILE* f = resumable ? std::fopen(out.c_str(), "rb") : nullptr) {
     std::vector<std::uint8_t> buf(1 << 16);
     std::size_t n = 0;
     while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) {
@@ -250,9 +285,17 @@ int log_download(const std::string& endpoint, int timeout_ms, const std::string&
       return 1;
     }
   }
-  std::FILE* f = std::fopen(out.c_str(), have > 0 ? "ab" : "wb");
+  // Appended to when resuming; else opened by the output rules (hal/common/atomic_file.hpp: a
+  // device stays a device, a directory or dangling link is refused).
+  std::FILE* f = nullptr;
+  if (have > 0) {
+    f = std::fopen(out.c_str(), "ab");
+    if (f == nullptr) e = "cannot write '" + out + "': " + std::strerror(errno);
+  } else {
+    e = hal::open_output_in_place(out, f);
+  }
   if (f == nullptr) {
-    log_err("cannot write '" + out + "': " + std::strerror(errno));
+    log_err(e);
     return 1;
   }
   const std::uint64_t resumed_at = have;
@@ -314,6 +357,11 @@ int cmd_log(int argc, char** argv) {
   if ((sub == "csv" || sub == "report") && pos.size() == 2) {
     if (out.empty()) {
       log_err("log " + sub + " needs -o " + (sub == "csv" ? "DIR" : "FILE.html"));
+      return 2;
+    }
+    if (hal::same_file(pos[1], out)) {
+      log_err("-o '" + out + "' is the log being read: give another " +
+              (sub == "csv" ? "directory" : "file"));
       return 2;
     }
     return sub == "csv" ? log_csv(pos[1], out) : log_report(pos[1], out);

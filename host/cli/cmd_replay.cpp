@@ -7,14 +7,14 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <iterator>
 #include <map>
 #include <string>
 #include <vector>
 
 #include "firmware/core/byte_codec.hpp"
 #include "firmware/core/log_reader.hpp"
+#include "hal/common/atomic_file.hpp"
+#include "hal/common/read_file.hpp"
 #include "hal/posix/cli_args.hpp"
 #include "hal/replay/replay_runner.hpp"
 #include "host/cli/commands.hpp"
@@ -22,12 +22,6 @@
 
 namespace harmoni::cli {
 namespace {
-
-std::vector<std::uint8_t> read_all(const std::string& path, bool& ok) {
-  std::ifstream f(path, std::ios::binary);
-  ok = static_cast<bool>(f);
-  return {std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
-}
 
 const char* kind_name(core::RecordKind k) {
   switch (k) {
@@ -39,6 +33,8 @@ const char* kind_name(core::RecordKind k) {
       return "data";
     case core::RecordKind::Dropout:
       return "dropout";
+    case core::RecordKind::End:
+      return "end";
   }
   return "?";
 }
@@ -64,12 +60,12 @@ std::string field_at(const core::ParsedFormat& pf, std::size_t at) {
 // Returns 0 identical, 1 different, 2 unreadable. Prints the verdict.
 int compare_logs(const std::string& a_path, const std::string& b_path, bool json) {
   Side a, b;
-  bool ok_a = false, ok_b = false;
-  a.bytes = read_all(a_path, ok_a);
-  b.bytes = read_all(b_path, ok_b);
-  if (!ok_a || !ok_b) {
-    std::fprintf(stderr, "harmoni replay: cannot read '%s'\n", (ok_a ? b_path : a_path).c_str());
-    return 2;
+  for (auto [side, path] : {std::make_pair(&a, &a_path), std::make_pair(&b, &b_path)}) {
+    const std::string e = hal::read_regular_file(*path, hal::kMaxInputFileBytes, side->bytes);
+    if (!e.empty()) {
+      std::fprintf(stderr, "harmoni replay: --compare: %s\n", e.c_str());
+      return 2;
+    }
   }
   a.rd = core::LogReader(a.bytes.data(), a.bytes.size());
   b.rd = core::LogReader(b.bytes.data(), b.bytes.size());
@@ -164,6 +160,21 @@ int cmd_replay(int argc, char** argv) {
     std::fprintf(stderr, "harmoni replay: no trace file given ('harmoni replay --help')\n");
     return 2;
   }
+  // Two names for one file would read a log as it is being written, or overwrite the trace.
+  if (hal::same_file(log_path, trace_path) || hal::same_file(log_path, compare_path)) {
+    std::fprintf(
+        stderr, "harmoni replay: --out '%s' is the %s: give another file\n", log_path.c_str(),
+        hal::same_file(log_path, trace_path) ? "trace being replayed" : "log to --compare with");
+    return 2;
+  }
+  if (!compare_path.empty()) {  // refused before a temporary exists
+    std::vector<std::uint8_t> probe;
+    const std::string e = hal::read_regular_file(compare_path, hal::kMaxInputFileBytes, probe);
+    if (!e.empty()) {
+      std::fprintf(stderr, "harmoni replay: --compare: %s\n", e.c_str());
+      return 2;
+    }
+  }
   hal::Trace trace;
   const std::string err = hal::load_trace(trace_path, trace);
   if (!err.empty()) {
@@ -173,10 +184,12 @@ int cmd_replay(int argc, char** argv) {
   // --compare needs the replay's log: a temporary file unless --out names one.
   std::string tmp;
   if (!compare_path.empty() && log_path.empty()) {
-    char name[] = "/tmp/harmoni_replay_XXXXXX";
-    const int fd = ::mkstemp(name);
+    const char* dir = std::getenv("TMPDIR");
+    std::string name =
+        std::string(dir != nullptr && *dir != '\0' ? dir : "/tmp") + "/harmoni_replay_XXXXXX";
+    const int fd = ::mkstemp(name.data());
     if (fd < 0) {
-      std::fprintf(stderr, "harmoni replay: cannot create a temporary log\n");
+      std::fprintf(stderr, "harmoni replay: cannot create a temporary log in %s\n", name.c_str());
       return 1;
     }
     ::close(fd);

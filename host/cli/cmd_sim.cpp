@@ -5,7 +5,10 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "hal/common/atomic_file.hpp"
 #include "hal/posix/cli_args.hpp"
 #include "hal/sim/runner/sim_runner.hpp"
 #include "host/cli/commands.hpp"
@@ -149,6 +152,30 @@ int cmd_sim(int argc, char** argv) {
   app.add_flag("--json", json, "print the summary as one JSON object");
   app.add_flag("--quiet", quiet, "no progress lines");
   if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
+  // No two outputs at one path, no output over an input (by device and inode, else by path).
+  {
+    const std::vector<std::pair<const char*, std::string>> outs{
+        {"--log", opt.log_path}, {"--trace", opt.trace_path}, {"--write-map", write_map}};
+    const std::vector<std::pair<const char*, std::string>> ins{
+        {"--scenario", scenario == "paper" ? std::string() : scenario},
+        {"--robot", robot_file},
+        {"--params", opt.link.params_path},
+        {"--key", opt.link.key_path}};
+    for (std::size_t i = 0; i < outs.size(); ++i) {
+      auto clash = [&](const std::pair<const char*, std::string>& other) {
+        if (!hal::same_file(outs[i].second, other.second)) return false;
+        std::fprintf(stderr, "harmoni sim: %s and %s name the same file '%s': give another\n",
+                     outs[i].first, other.first, outs[i].second.c_str());
+        return true;
+      };
+      for (std::size_t j = i + 1; j < outs.size(); ++j) {
+        if (clash(outs[j])) return 2;
+      }
+      for (const auto& in : ins) {
+        if (clash(in)) return 2;
+      }
+    }
+  }
   if (scenario != "paper") {
     const std::string err = hal::load_scenario(scenario, opt.scenario);
     if (!err.empty()) {

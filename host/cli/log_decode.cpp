@@ -4,8 +4,8 @@
 #include <cinttypes>
 #include <cstdio>
 #include <cstring>
-#include <fstream>
-#include <iterator>
+
+#include "hal/common/read_file.hpp"
 
 namespace harmoni::cli {
 namespace {
@@ -35,10 +35,10 @@ double read_field(core::ByteReader& r, core::FieldType t) {
 void log_err(const std::string& m) { std::fprintf(stderr, "harmoni log: %s\n", m.c_str()); }
 
 std::string decode(const std::string& path, Decoded& d) {
-  std::ifstream f(path, std::ios::binary);
-  if (!f) return "cannot open '" + path + "': " + std::strerror(errno);
-  const std::vector<std::uint8_t> bytes((std::istreambuf_iterator<char>(f)),
-                                        std::istreambuf_iterator<char>());
+  std::vector<std::uint8_t> bytes;
+  if (std::string e = hal::read_regular_file(path, hal::kMaxInputFileBytes, bytes); !e.empty()) {
+    return e;
+  }
   d.file_size = bytes.size();
   core::LogReader rd(bytes.data(), bytes.size());
   if (!rd.read_header(d.header)) return "'" + path + "' is not a HARMONI log (bad header)";
@@ -129,6 +129,14 @@ bool find_map(const Decoded& d, LogMap& m) {
   if (!cell_number(at(last, iw), m.width) || !cell_number(at(last, ih), m.height) || m.width == 0 ||
       m.height == 0 || !(m.resolution_m > 0) || !std::isfinite(m.resolution_m) ||
       !std::isfinite(m.origin_x_m) || !std::isfinite(m.origin_y_m)) {
+    return false;
+  }
+  if (m.width > kMaxLogMapSide || m.height > kMaxLogMapSide ||
+      static_cast<std::size_t>(m.width) * static_cast<std::size_t>(m.height) > kMaxLogMapCells) {
+    m.refused = "the map_info record claims " + std::to_string(m.width) + " x " +
+                std::to_string(m.height) + " cells, more than the " +
+                std::to_string(kMaxLogMapSide) + " x " + std::to_string(kMaxLogMapSide) +
+                " these tools read (damaged or not from this firmware); map not read";
     return false;
   }
   const int igx = field_index(*info, "goal_x"), igy = field_index(*info, "goal_y");

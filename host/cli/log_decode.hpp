@@ -52,6 +52,11 @@ struct Decoded {
 
 // The controller's static map as the log carries it (firmware/app/cycle_log.hpp): the last
 // map_info record and the map_run records from its frame on. Free cells have no runs.
+// The largest map the host tools take from a log: 2000 x 2000 cells (the planner's grid is
+// 400 x 400); a map_info record claiming more is reported, not allocated for.
+inline constexpr int kMaxLogMapSide = 2000;
+inline constexpr std::size_t kMaxLogMapCells = 4000000;
+
 struct LogMap {
   struct Run {
     int cy = 0, cx0 = 0, length = 0, value = 0;
@@ -66,6 +71,7 @@ struct LogMap {
   std::uint32_t seen_passes = 0;
   std::uint64_t first_frame = 0, last_frame = 0;  // the frames the map was written in
   std::size_t bad_runs = 0;                       // outside the map's geometry, not drawn
+  std::string refused;  // find_map returned false on a map_info it would not take: why
 
   bool has_goal() const { return std::isfinite(goal_x_m) && std::isfinite(goal_y_m); }
   double width_m() const { return width * resolution_m; }
@@ -78,7 +84,8 @@ const core::ParsedFormat* find_format(const Decoded& d, const char* name);
 const std::vector<Row>& rows_of(const Decoded& d, const core::ParsedFormat& pf);
 // A cell count or index read from a log; false if it is no such thing (a damaged field).
 bool cell_number(double v, int& out);
-// False when the log has no usable map_info record (older logs, runs without a map).
+// False when the log has no usable map_info record (older logs, runs without a map); when the
+// record is there but claims more than kMaxLogMapSide per side, m.refused says so.
 bool find_map(const Decoded& d, LogMap& m);
 std::string map_summary(const LogMap& m);
 std::string column_name(const core::ParsedField& f);

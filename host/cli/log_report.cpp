@@ -269,8 +269,9 @@ int log_report(const std::string& path, const std::string& out) {
   }
   LogMap map;
   const bool has_map = find_map(d, map);
-  html += has_map ? "<p>map: " + html_escape(map_summary(map)) + "</p>\n"
-                  : std::string("<p>no map in this log</p>\n");
+  html += has_map                ? "<p>map: " + html_escape(map_summary(map)) + "</p>\n"
+          : !map.refused.empty() ? "<p class='warn'>map: " + html_escape(map.refused) + "</p>\n"
+                                 : std::string("<p>no map in this log</p>\n");
 
   auto is = [](const core::ParsedFormat& pf, const char* name) {
     return std::strcmp(pf.name, name) == 0;

@@ -164,6 +164,7 @@ std::vector<CellRect> merge_runs(std::vector<LogMap::Run> runs) {
   return rects;
 }
 
+constexpr std::size_t kMaxMapRectsDrawn = 200000;
 constexpr const char* kOccupiedFill = "#3a3a3a";
 constexpr const char* kUnknownFill = "#b4b4b4";
 struct SeenGroup {
@@ -232,7 +233,13 @@ std::string map_plot(const std::string& title, const std::vector<Track>& tracks,
             "<rect x='0' y='0' width='%d' height='%d' fill='none' stroke='#ccc' "
             "vector-effect='non-scaling-stroke'/>",
             sx, -sy, px(map->origin_x_m), py(map->origin_y_m), map->width, map->height);
+    // The page stays bounded whatever the log claims: at most kMaxMapRectsDrawn rectangles.
+    std::size_t drawn = 0, left_out = 0;
     for (const CellRect& r : merge_runs(map->runs)) {
+      if (drawn++ >= kMaxMapRectsDrawn) {
+        ++left_out;
+        continue;
+      }
       o += fmt("<rect x='%d' y='%d' width='%d' height='%d' fill='%s'/>", r.cx, r.cy, r.w, r.h,
                r.value == nav::kOccUnknown ? kUnknownFill : kOccupiedFill);
     }
@@ -256,12 +263,22 @@ std::string map_plot(const std::string& title, const std::vector<Track>& tracks,
         if (by[k].empty()) continue;
         o += fmt("<g class='%s' fill='%s'>", kSeenGroups[k].cls, kSeenGroups[k].fill);
         for (const CellRect& r : merge_runs(by[k])) {
+          if (drawn++ >= kMaxMapRectsDrawn) {
+            ++left_out;
+            continue;
+          }
           o += fmt("<rect x='%d' y='%d' width='%d' height='%d'/>", r.cx, r.cy, r.w, r.h);
         }
         o += "</g>";
         legend.emplace_back(kSeenGroups[k].label, kSeenGroups[k].fill);
       }
       o += "</g>";
+    }
+    if (left_out > 0) {
+      o +=
+          fmt("<text class='map-cap' x='%.1f' y='%.1f'>%zu map rectangles not drawn (at most %zu "
+              "are)</text>",
+              px(x0) + 4.0, py(y1) + 14.0, left_out, kMaxMapRectsDrawn);
     }
     if (map->has_goal()) {
       const double gx = px(map->goal_x_m), gy = py(map->goal_y_m);

@@ -1,6 +1,7 @@
 // harmoni: the host CLI. Subcommands live in cmd_*.cpp, one file each, and register themselves;
 // main picks the command (CLI11) and hands it the rest of the arguments to parse itself.
 #include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -27,7 +28,9 @@ std::size_t command_count() { return g_count; }
 
 }  // namespace harmoni::cli
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_command(int argc, char** argv) {
   namespace cli = harmoni::cli;
   CLI::App app{"harmoni: the HARMONI host CLI.", "harmoni"};
   harmoni::hal::cli::set_defaults(app);
@@ -76,3 +79,20 @@ int main(int argc, char** argv) {
   }
   return 2;  // not reached: every subcommand is a registered command
 }
+
+// What a command printed must have reached stdout: a full disk or a closed pipe is an error
+// (exit 1), never a silent success.
+int check_stdout(int rc) {
+  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) != 0;
+  const int e = errno;
+  if (std::fclose(stdout) != 0 || failed) {
+    std::fprintf(stderr, "harmoni: writing to standard output failed: %s\n",
+                 std::strerror(failed ? e : errno));
+    return rc == 0 ? 1 : rc;
+  }
+  return rc;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) { return check_stdout(run_command(argc, argv)); }

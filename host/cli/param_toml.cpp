@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 
+#include "hal/common/read_file.hpp"
 #include "hal/common/toml_fields.hpp"
 
 namespace harmoni::cli {
@@ -15,9 +16,10 @@ namespace harmoni::cli {
 std::string read_param_toml(const std::string& path,
                             const std::function<std::string(const std::string&)>& unknown,
                             std::vector<ParamTomlEntry>& out) {
-  std::ifstream f(path);
-  if (!f) return "cannot read '" + path + "': " + std::strerror(errno);
-  const std::string text{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+  std::string text;
+  if (std::string e = hal::read_regular_file(path, hal::kMaxTextFileBytes, text); !e.empty()) {
+    return e;
+  }
   hal::TomlFields doc;
   const std::string e = hal::parse_toml_fields(text, path, doc);
   if (!e.empty()) return path + ":" + e;

@@ -17,7 +17,7 @@ if(HARMONI_BUILD_HOST)
   gtest_discover_tests(harmoni_host_cli_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
   add_executable(harmoni_host_e2e_tests host_e2e_test.cpp host_tools_test.cpp cli_args_test.cpp
-                                        e2e_util.cpp)
+                                        bad_input_test.cpp e2e_util.cpp)
   find_package(nlohmann_json CONFIG REQUIRED)
   target_link_libraries(harmoni_host_e2e_tests PRIVATE harmoni_test_support
                                                        nlohmann_json::nlohmann_json)
@@ -32,7 +32,7 @@ if(HARMONI_BUILD_HOST)
   if(HARMONI_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
     # GCC 12 under ASan warns inside <regex> (std::function "may be used uninitialized"): a
     # false positive in the standard library, not in these files.
-    set_source_files_properties(host_e2e_test.cpp host_tools_test.cpp
+    set_source_files_properties(host_e2e_test.cpp host_tools_test.cpp bad_input_test.cpp
       PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)
   endif()
   # The host-link load test counts overruns, so it runs alone: no other ctest job shares the two

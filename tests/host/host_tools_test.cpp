@@ -953,6 +953,7 @@ std::string many_dropouts_log() {
     w.f64(0.3 * std::sin(static_cast<double>(k) * 0.01));
     EXPECT_TRUE(w.end());
   }
+  EXPECT_TRUE(w.write_end());  // a complete log
   flush();
   const std::string path = temp_dir() + "/many_dropouts.hlog";
   write_bytes(path, std::vector<unsigned char>(file.begin(), file.end()));

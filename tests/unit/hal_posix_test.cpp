@@ -1,7 +1,9 @@
+#include <dirent.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -199,7 +201,9 @@ TEST(LogFileWriter, ReportsAPathItCannotCreate) {
   auto ctl = std::make_unique<app::Controller>();
   LogFileWriter log;
   const std::string err = log.open("/nonexistent-dir/x.hlog", *ctl, build_id());
-  EXPECT_NE(err.find("cannot create log '/nonexistent-dir/x.hlog'"), std::string::npos) << err;
+  EXPECT_NE(err.find("log: cannot write '/nonexistent-dir/x.hlog': No such file or directory"),
+            std::string::npos)
+      << err;
 }
 
 bool exists(const std::string& path) {
@@ -218,30 +222,42 @@ TEST(AtomicFile, WritesTheWholeFileAndLeavesNoTemporary) {
 }
 
 TEST(AtomicFile, AnAbandonedWriteKeepsTheOldFileAndRemovesTheTemporary) {
-  const std::string path = temp_path("atomic_abandoned.txt");
+  // In a directory of its own: the temporary has a unique name beside the file.
+  const std::string dir = temp_path("atomic_abandoned");
+  ::mkdir(dir.c_str(), 0755);
+  const std::string path = dir + "/f.txt";
   ASSERT_EQ(write_file_atomically(path, "old", 3), "");
+  auto entries = [&] {
+    std::size_t n = 0;
+    if (DIR* d = ::opendir(dir.c_str())) {
+      while (const dirent* e = ::readdir(d)) n += e->d_name[0] != '.' || std::strlen(e->d_name) > 2;
+      ::closedir(d);
+    }
+    return n;
+  };
   {
     AtomicFile f;
     ASSERT_EQ(f.open(path), "");
     std::fputs("half of the new", f.file());
-    EXPECT_TRUE(exists(path + ".tmp"));
-  }  // never committed: a failure half-way
+    EXPECT_EQ(entries(), 2u);  // the file and its temporary
+  }                            // never committed: a failure half-way
   const auto b = read_file(path);
   EXPECT_EQ(std::string(b.begin(), b.end()), "old");
-  EXPECT_FALSE(exists(path + ".tmp"));
+  EXPECT_EQ(entries(), 1u);
   std::remove(path.c_str());
+  ::rmdir(dir.c_str());
 }
 
 TEST(AtomicFile, ErrorsNameTheFileAndTheCause) {
   std::string e = write_file_atomically("/nonexistent-dir/x.html", "x", 1);
-  EXPECT_NE(e.find("cannot write '/nonexistent-dir/x.html.tmp'"), std::string::npos) << e;
+  EXPECT_NE(e.find("cannot write '/nonexistent-dir/x.html'"), std::string::npos) << e;
   EXPECT_NE(e.find("No such file or directory"), std::string::npos) << e;
-  // The name is a directory: the rename fails, the directory and nothing else is left.
+  // The name is a directory: refused before anything is written, the directory left alone.
   const std::string dir = temp_path("atomic_dir");
   ::mkdir(dir.c_str(), 0755);
   e = write_file_atomically(dir, "x", 1);
-  EXPECT_NE(e.find("cannot rename '" + dir + ".tmp' to '" + dir + "'"), std::string::npos) << e;
-  EXPECT_FALSE(exists(dir + ".tmp"));
+  EXPECT_NE(e.find("cannot write '" + dir + "': it is a directory"), std::string::npos) << e;
+  EXPECT_TRUE(exists(dir));
   ::rmdir(dir.c_str());
   AtomicFile never_opened;
   EXPECT_NE(never_opened.commit().find("is not open"), std::string::npos);

@@ -39,6 +39,7 @@ std::vector<std::uint8_t> make_log(int n_data) {
     if (i % 50 == 49) flush();
   }
   w.write_dropout(1000, 3);
+  EXPECT_TRUE(w.write_end());  // a complete log (version 2) ends with its end record
   flush();
   return file;
 }
