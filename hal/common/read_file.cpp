@@ -11,24 +11,26 @@ namespace harmoni::hal {
 namespace {
 
 template <typename Buf>
-std::string read_into(const std::string& path, std::size_t max_bytes, Buf& out) {
+std::string read_into(const std::string& path, std::size_t max_bytes, Buf& out,
+                      const std::string& noun) {
   out.clear();
+  const std::string name = (noun.empty() ? "" : noun + " ") + "'" + path + "'";
   // O_NONBLOCK: opening a FIFO with no writer would otherwise wait forever.
   const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
-  if (fd < 0) return "cannot open '" + path + "': " + std::strerror(errno);
+  if (fd < 0) return "cannot open " + name + ": " + std::strerror(errno);
   struct stat st {};
   if (::fstat(fd, &st) != 0) {
     const int e = errno;
     ::close(fd);
-    return "cannot read '" + path + "': " + std::strerror(e);
+    return "cannot read " + name + ": " + std::strerror(e);
   }
   if (!S_ISREG(st.st_mode)) {
     ::close(fd);
-    return "'" + path + "' is " + file_kind(st.st_mode) + ", not a regular file";
+    return name + " is " + file_kind(st.st_mode) + ", not a regular file";
   }
   if (static_cast<std::uint64_t>(st.st_size) > max_bytes) {
     ::close(fd);
-    return "'" + path + "' has " + std::to_string(st.st_size) + " bytes, more than the " +
+    return name + " has " + std::to_string(st.st_size) + " bytes, more than the " +
            std::to_string(max_bytes) + " this command reads";
   }
   out.resize(static_cast<std::size_t>(st.st_size));
@@ -40,7 +42,7 @@ std::string read_into(const std::string& path, std::size_t max_bytes, Buf& out) 
       const int e = errno;
       ::close(fd);
       out.clear();
-      return "cannot read '" + path + "': " + std::strerror(e);
+      return "cannot read " + name + ": " + std::strerror(e);
     }
     if (n == 0) break;  // shrank while we read: take what is there
     have += static_cast<std::size_t>(n);
@@ -64,12 +66,13 @@ std::string file_kind(unsigned mode) {
 }
 
 std::string read_regular_file(const std::string& path, std::size_t max_bytes,
-                              std::vector<std::uint8_t>& out) {
-  return read_into(path, max_bytes, out);
+                              std::vector<std::uint8_t>& out, const std::string& noun) {
+  return read_into(path, max_bytes, out, noun);
 }
 
-std::string read_regular_file(const std::string& path, std::size_t max_bytes, std::string& out) {
-  return read_into(path, max_bytes, out);
+std::string read_regular_file(const std::string& path, std::size_t max_bytes, std::string& out,
+                              const std::string& noun) {
+  return read_into(path, max_bytes, out, noun);
 }
 
 }  // namespace harmoni::hal

@@ -17,9 +17,11 @@ inline constexpr std::size_t kMaxTextFileBytes = std::size_t{16} << 20;
 // The whole of the regular file `path` into `out`. Returns "" or a sentence naming the file and
 // what is wrong with it (missing, a directory, a FIFO or device, larger than `max_bytes`).
 // Never blocks on a FIFO: it is opened non-blocking and refused.
+// `noun` names the file in the sentence ("scenario": "cannot open scenario 'x.toml': ...").
 std::string read_regular_file(const std::string& path, std::size_t max_bytes,
-                              std::vector<std::uint8_t>& out);
-std::string read_regular_file(const std::string& path, std::size_t max_bytes, std::string& out);
+                              std::vector<std::uint8_t>& out, const std::string& noun = {});
+std::string read_regular_file(const std::string& path, std::size_t max_bytes, std::string& out,
+                              const std::string& noun = {});
 
 // What kind of file an st_mode is, as a noun phrase ("a directory", "a FIFO", ...).
 std::string file_kind(unsigned mode);

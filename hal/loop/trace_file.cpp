@@ -158,8 +158,8 @@ std::string parse_trace(const std::vector<std::uint8_t>& bytes, Trace& out) {
 
 std::string load_trace(const std::string& path, Trace& out) {
   std::vector<std::uint8_t> bytes;
-  if (std::string e = read_regular_file(path, kMaxTraceBytes, bytes); !e.empty()) {
-    return "trace: " + e;
+  if (std::string e = read_regular_file(path, kMaxTraceBytes, bytes, "trace"); !e.empty()) {
+    return e;
   }
   std::string err = parse_trace(bytes, out);
   return err.empty() ? err : path + ": " + err;

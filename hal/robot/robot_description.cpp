@@ -256,9 +256,9 @@ RobotLoad parse_robot(const std::string& text, const std::string& source) {
 
 RobotLoad load_robot_file(const std::string& path) {
   std::string text;
-  if (std::string e = read_regular_file(path, kMaxTextFileBytes, text); !e.empty()) {
+  if (std::string e = read_regular_file(path, kMaxTextFileBytes, text, "robot file"); !e.empty()) {
     RobotLoad out;
-    out.error = "robot file: " + e;
+    out.error = e;
     return out;
   }
   return parse_robot(text, path);

@@ -209,8 +209,9 @@ MapLoadResult decode_pgm(const std::string& bytes, const MapYaml& meta, nav::Occ
 
 MapLoadResult load_ros_map(const std::string& yaml_path, nav::OccupancyGrid& out) {
   std::string ytext;
-  if (std::string e = read_regular_file(yaml_path, kMaxTextFileBytes, ytext); !e.empty()) {
-    return fail("map file: " + e);
+  if (std::string e = read_regular_file(yaml_path, kMaxTextFileBytes, ytext, "map file");
+      !e.empty()) {
+    return fail(e);
   }
   MapYaml meta;
   if (auto r = parse_map_yaml(ytext, meta); !r.ok) return fail(yaml_path + ": " + r.error);
@@ -220,8 +221,8 @@ MapLoadResult load_ros_map(const std::string& yaml_path, nav::OccupancyGrid& out
     if (slash != std::string::npos) image = yaml_path.substr(0, slash + 1) + image;
   }
   std::string ptext;
-  if (std::string e = read_regular_file(image, kMaxTextFileBytes, ptext); !e.empty()) {
-    return fail(yaml_path + ": its image: " + e);
+  if (std::string e = read_regular_file(image, kMaxTextFileBytes, ptext, "its image"); !e.empty()) {
+    return fail(yaml_path + ": " + e);
   }
   if (auto r = decode_pgm(ptext, meta, out); !r.ok) return fail(image + ": " + r.error);
   return {true, {}};

@@ -183,8 +183,8 @@ std::string parse_scenario(const std::string& text, const std::string& base_dir,
 
 std::string load_scenario(const std::string& path, Scenario& out) {
   std::string text;
-  if (std::string e = read_regular_file(path, kMaxTextFileBytes, text); !e.empty()) {
-    return "scenario: " + e;
+  if (std::string e = read_regular_file(path, kMaxTextFileBytes, text, "scenario"); !e.empty()) {
+    return e;
   }
   const auto slash = path.find_last_of('/');
   const std::string dir = slash == std::string::npos ? "." : path.substr(0, slash);

@@ -18,6 +18,7 @@ std::string read_param_toml(const std::string& path,
                             std::vector<ParamTomlEntry>& out) {
   std::string text;
   if (std::string e = hal::read_regular_file(path, hal::kMaxTextFileBytes, text); !e.empty()) {
+    if (e.rfind("cannot open ", 0) == 0) e.replace(0, 11, "cannot read");  // the old wording
     return e;
   }
   hal::TomlFields doc;

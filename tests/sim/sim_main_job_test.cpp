@@ -203,7 +203,7 @@ TEST(Scenario, WrittenMapReadsBackCellForCellAndBadPathsSayWhy) {
   EXPECT_EQ(back->cells, built->cells);
   EXPECT_DOUBLE_EQ(back->geometry.resolution_m, built->geometry.resolution_m);
   const std::string e = write_ros_map(*built, "/no/such/dir/map.yaml");
-  EXPECT_NE(e.find("cannot write '/no/such/dir/map.pgm.tmp': No such file or directory"),
+  EXPECT_NE(e.find("cannot write '/no/such/dir/map.pgm': No such file or directory"),
             std::string::npos)
       << e;
   std::remove(yaml.c_str());
