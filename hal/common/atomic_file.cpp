@@ -213,4 +213,19 @@ bool same_file(const std::string& a, const std::string& b) {
   return normalised(a) == normalised(b);
 }
 
+int check_stdout_at_exit(const char* program, int rc) {
+  errno = 0;
+  const bool flush_failed = std::fflush(stdout) != 0;
+  const int flush_errno = errno;
+  const bool earlier = std::ferror(stdout) != 0;  // a write before this one failed
+  errno = 0;
+  const bool close_failed = std::fclose(stdout) != 0;
+  const int close_errno = errno;
+  if (!flush_failed && !earlier && !close_failed) return rc;
+  const int e = flush_failed ? flush_errno : close_failed ? close_errno : 0;
+  std::fprintf(stderr, "%s: writing to standard output failed: %s\n", program,
+               e != 0 ? std::strerror(e) : "a write did not complete");
+  return rc == 0 ? 1 : rc;
+}
+
 }  // namespace harmoni::hal

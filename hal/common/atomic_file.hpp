@@ -56,4 +56,9 @@ namespace harmoni::hal {
 // input or two outputs at one path.
 bool same_file(const std::string& a, const std::string& b);
 
+// At a command's exit: flushes and closes stdout; a failed write (a full disk, >/dev/full, a
+// closed pipe) is reported as "PROGRAM: writing to standard output failed: ..." and turns exit
+// status 0 into 1. Returns the exit status to use.
+int check_stdout_at_exit(const char* program, int rc);
+
 }  // namespace harmoni::hal

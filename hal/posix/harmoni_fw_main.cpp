@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "firmware/app/controller.hpp"
+#include "hal/common/atomic_file.hpp"
 #include "hal/loop/frame_loop.hpp"
 #include "hal/posix/cli_args.hpp"
 #include "hal/posix/link_setup.hpp"
@@ -69,6 +70,11 @@ int jitter_test(double seconds) {
 }
 
 int replay(const std::string& trace_path, const std::string& log_path) {
+  if (harmoni::hal::same_file(log_path, trace_path)) {
+    std::fprintf(stderr, "harmoni-fw: --log '%s' is the trace being replayed: give another file\n",
+                 log_path.c_str());
+    return 2;
+  }
   harmoni::hal::Trace trace;
   const std::string err = harmoni::hal::load_trace(trace_path, trace);
   if (!err.empty()) {
@@ -173,7 +179,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "harmoni-fw: --link, --key, --params and --linger go with --synthetic\n");
     return 2;
   }
-  if (replay_opt->count() > 0) return replay(trace_path, opt.log_path);
-  if (jitter->count() > 0) return jitter_test(jitter_s);
-  return synthetic(synthetic_s, opt);
+  const int rc = replay_opt->count() > 0 ? replay(trace_path, opt.log_path)
+                 : jitter->count() > 0   ? jitter_test(jitter_s)
+                                         : synthetic(synthetic_s, opt);
+  return harmoni::hal::check_stdout_at_exit("harmoni-fw", rc);
 }

@@ -1,12 +1,12 @@
 // harmoni: the host CLI. Subcommands live in cmd_*.cpp, one file each, and register themselves;
 // main picks the command (CLI11) and hands it the rest of the arguments to parse itself.
 #include <algorithm>
-#include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <string>
 #include <vector>
 
+#include "hal/common/atomic_file.hpp"
 #include "hal/posix/cli_args.hpp"
 #include "host/cli/commands.hpp"
 
@@ -80,19 +80,9 @@ int run_command(int argc, char** argv) {
   return 2;  // not reached: every subcommand is a registered command
 }
 
-// What a command printed must have reached stdout: a full disk or a closed pipe is an error
-// (exit 1), never a silent success.
-int check_stdout(int rc) {
-  const bool failed = std::fflush(stdout) != 0 || std::ferror(stdout) != 0;
-  const int e = errno;
-  if (std::fclose(stdout) != 0 || failed) {
-    std::fprintf(stderr, "harmoni: writing to standard output failed: %s\n",
-                 std::strerror(failed ? e : errno));
-    return rc == 0 ? 1 : rc;
-  }
-  return rc;
-}
-
 }  // namespace
 
-int main(int argc, char** argv) { return check_stdout(run_command(argc, argv)); }
+// What a command printed must have reached stdout: a failed write is never exit status 0.
+int main(int argc, char** argv) {
+  return harmoni::hal::check_stdout_at_exit("harmoni", run_command(argc, argv));
+}

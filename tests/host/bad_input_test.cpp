@@ -189,10 +189,14 @@ TEST(Stdout, AFullStdoutIsExitStatusOneNotZero) {
     const auto r =
         run_shell(std::string("timeout 30 ") + HARMONI_CLI_BIN + " " + args + " 2>&1 >/dev/full");
     EXPECT_EQ(r.rc, 1) << args << ": " << r.out;
-    EXPECT_NE(r.out.find("writing to standard output failed: No space left on device"),
-              std::string::npos)
+    EXPECT_NE(r.out.find("harmoni: writing to standard output failed: "), std::string::npos)
         << args << ": " << r.out;
   }
+  const auto fw = run_shell(std::string("timeout 30 ") + HARMONI_FW_BIN + " --replay " + kTrace +
+                            " 2>&1 >/dev/full");
+  EXPECT_EQ(fw.rc, 1) << fw.out;
+  EXPECT_NE(fw.out.find("harmoni-fw: writing to standard output failed"), std::string::npos)
+      << fw.out;
 }
 
 TEST(Inputs, ADirectoryFifoOrDevZeroIsRefusedWithExitTwoInEveryCommand) {
@@ -361,6 +365,11 @@ TEST(SamePath, AnOutputOverAnInputOrTwoOutputsAtOnePathAreRefused) {
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.out.find("--log and --trace name the same file"), std::string::npos) << r.out;
   EXPECT_FALSE(exists(d + "/X"));
+  const auto fw = run_shell(std::string("timeout 30 ") + HARMONI_FW_BIN + " --replay " + t +
+                            " --log " + d + "/hard.trace 2>&1");
+  EXPECT_EQ(fw.rc, 2);
+  EXPECT_NE(fw.out.find("is the trace being replayed"), std::string::npos) << fw.out;
+  EXPECT_EQ(read_bytes(t), before);
   r = run_cli("log report " + good_log() + " -o " + good_log());
   EXPECT_EQ(r.rc, 2);
   EXPECT_NE(r.out.find("is the log being read"), std::string::npos) << r.out;
