@@ -220,6 +220,22 @@ TEST(Inputs, ADirectoryFifoOrDevZeroIsRefusedWithExitTwoInEveryCommand) {
   }
 }
 
+TEST(Inputs, CtlParamDiffAndLoadRefuseADirectoryFifoOrDevZero) {
+  Target fw(TargetKind::kFirmware);
+  ASSERT_TRUE(fw.start(20, "")) << fw.output();
+  const std::string dir = fresh_dir("ctl_dir");
+  const std::string fifo = temp_dir() + "/ctl.fifo";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0644), 0);
+  for (const std::string& bad : std::vector<std::string>{dir, fifo, "/dev/zero"}) {
+    for (const char* sub : {"param diff ", "param load "}) {
+      const auto r = run_cli("ctl " + fw.link() + " " + sub + bad);
+      EXPECT_EQ(r.rc, 2) << sub << bad << ": " << r.out;
+      EXPECT_NE(r.out.find("not a regular file"), std::string::npos) << sub << bad << ": " << r.out;
+    }
+  }
+  fw.stop();
+}
+
 TEST(Inputs, CompareWithADirectoryLeavesNoTemporaryBehind) {
   const std::string tmp = fresh_dir("compare_tmp");
   const std::string dir = fresh_dir("compare_dir");
