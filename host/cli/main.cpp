@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "hal/common/atomic_file.hpp"
 #include "hal/posix/cli_args.hpp"
 #include "host/cli/commands.hpp"
 
@@ -27,7 +28,9 @@ std::size_t command_count() { return g_count; }
 
 }  // namespace harmoni::cli
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_command(int argc, char** argv) {
   namespace cli = harmoni::cli;
   CLI::App app{"harmoni: the HARMONI host CLI.", "harmoni"};
   harmoni::hal::cli::set_defaults(app);
@@ -75,4 +78,11 @@ int main(int argc, char** argv) {
     if (sub->get_name() == c.name) return c.fn(static_cast<int>(rest.size()), args.data());
   }
   return 2;  // not reached: every subcommand is a registered command
+}
+
+}  // namespace
+
+// What a command printed must have reached stdout: a failed write is never exit status 0.
+int main(int argc, char** argv) {
+  return harmoni::hal::check_stdout_at_exit("harmoni", run_command(argc, argv));
 }
