@@ -238,9 +238,12 @@ TEST_P(LinkAbuse, AnswersToUnauthenticatedRequestsAreNeverLargerThanTheRequest) 
 
 TEST_P(LinkAbuse, AFailedParameterSaveIsAppliedButSaysItWillNotSurviveARestart) {
   const std::string params = dir_ + "/params_dir_" + std::string(target_name(GetParam()));
-  ::mkdir(params.c_str(), 0755);  // a directory where the parameter file should be
   Target fw(GetParam());
   ASSERT_TRUE(fw.start(60, "--key " + key_ + " --params " + params)) << fw.output();
+  // After the start (which refuses a directory at the path): a directory where the parameter
+  // file is to be saved.
+  ::unlink(params.c_str());
+  ASSERT_EQ(::mkdir(params.c_str(), 0755), 0);
   const core::ParamDef* d = core::find_param("base.max_accel");
   ASSERT_NE(d, nullptr);
   const double v = (d->def + d->max) / 2;
