@@ -18,6 +18,7 @@ add_executable(harmoni_unit_tests
   unit/fixed_containers_test.cpp
   unit/executive_test.cpp
   unit/params_test.cpp
+  unit/param_pairs_test.cpp
   unit/log_format_test.cpp
   unit/torque_shaping_test.cpp
   unit/controller_test.cpp

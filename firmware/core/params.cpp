@@ -39,6 +39,8 @@ const char* param_status_name(ParamStatus s) {
       return "too many parameters in one change";
     case ParamStatus::kDuplicateInBatch:
       return "parameter given twice in one change";
+    case ParamStatus::kInconsistent:
+      return "inconsistent with another parameter";
   }
   return "?";
 }
@@ -131,6 +133,19 @@ char* format_param_result(const ParamResult& r, char* buf, std::size_t cap) {
     case ParamStatus::kDuplicateInBatch:
       std::snprintf(buf, cap, "%s is given twice in one change", name);
       break;
+    case ParamStatus::kInconsistent: {
+      const ParamPairRule* rule = find_pair_rule(r.id);
+      const ParamDef* lo = rule ? find_param(static_cast<std::uint16_t>(rule->lo)) : nullptr;
+      const ParamDef* hi = rule ? find_param(static_cast<std::uint16_t>(rule->hi)) : nullptr;
+      if (lo == nullptr || hi == nullptr) {
+        std::snprintf(buf, cap, "%s = %g is inconsistent with another parameter", name, r.value);
+        break;
+      }
+      std::snprintf(buf, cap, "%s = %g %s: %s must be %s %s (%s)", name, r.value,
+                    lo == d ? "is too large" : "is too small", lo->name,
+                    rule->strict ? "below" : "at most", hi->name, rule->why);
+      break;
+    }
   }
   return buf;
 }
@@ -151,6 +166,15 @@ std::uint32_t param_table_hash() {
     crc = crc32(buf, w.size(), crc);
   }
   return crc;
+}
+
+const ParamPairRule* find_pair_rule(std::uint16_t id) {
+  for (const ParamPairRule& rule : kParamPairRules) {
+    if (static_cast<std::uint16_t>(rule.lo) == id || static_cast<std::uint16_t>(rule.hi) == id) {
+      return &rule;
+    }
+  }
+  return nullptr;
 }
 
 void ParamStore::reset_to_defaults() {
@@ -217,9 +241,37 @@ ParamResult ParamStore::apply_batch(const ParamAssignment* items, std::size_t n,
       }
     }
   }
+  r = check_together(items, n);
+  if (!r.ok()) return r;
   for (std::size_t i = 0; i < n; ++i) values_[param_index(items[i].id)] = items[i].value.value;
   if (n > 0) ++change_count_;
   return ParamResult{};
+}
+
+ParamResult ParamStore::check_together(const ParamAssignment* items, std::size_t n) const {
+  ParamResult r;
+  for (const ParamPairRule& rule : kParamPairRules) {
+    const auto lo_id = static_cast<std::uint16_t>(rule.lo);
+    const auto hi_id = static_cast<std::uint16_t>(rule.hi);
+    double lo = get(rule.lo);
+    double hi = get(rule.hi);
+    std::size_t first = n;  // the first item of the batch that names lo or hi
+    for (std::size_t i = 0; i < n; ++i) {
+      if (items[i].id == lo_id) lo = items[i].value.value;
+      if (items[i].id == hi_id) hi = items[i].value.value;
+      if ((items[i].id == lo_id || items[i].id == hi_id) && first == n) first = i;
+    }
+    const bool ok = rule.strict ? lo < hi : lo <= hi;
+    if (ok) continue;
+    r.status = ParamStatus::kInconsistent;
+    // Neither in the batch only when the store itself is out of order (it never is: every
+    // change went through here); then the rule's own lo is named.
+    r.id = first < n ? items[first].id : lo_id;
+    r.index = static_cast<std::uint8_t>(first < n ? first : 0);
+    r.value = first < n ? items[first].value.value : lo;
+    return r;
+  }
+  return r;
 }
 
 }  // namespace harmoni::core

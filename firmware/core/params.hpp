@@ -71,6 +71,7 @@ enum class ParamStatus : std::uint8_t {
   kNotLiveWhileMoving,
   kBatchTooLarge,
   kDuplicateInBatch,
+  kInconsistent,  // the change would put two parameters that go together out of order
 };
 
 struct ParamResult {
@@ -82,6 +83,32 @@ struct ParamResult {
 };
 
 inline constexpr std::size_t kMaxParamBatch = 16;
+
+// Two parameters that only make sense together: `lo` must stay below `hi` (or at most equal to
+// it, when !strict). Every batch and every persisted-parameter load is checked against all of
+// them on the values it would leave; each parameter is in at most one rule, so a refusal names
+// its partner. The defaults satisfy every rule (params_test).
+struct ParamPairRule {
+  ParamId lo;
+  ParamId hi;
+  bool strict;
+  const char* why;  // completes "LO = V ... HI: WHY"
+};
+inline constexpr ParamPairRule kParamPairRules[] = {
+    {ParamId::kModesGraspMin, ParamId::kModesGraspMax, false,
+     "the nearest graspable distance cannot be beyond the farthest"},
+    {ParamId::kNavLidarMarkRange, ParamId::kNavLidarClearRange, false,
+     "beams must clear at least as far as they mark, or stale obstacles stay"},
+    {ParamId::kNavLidarMinRange, ParamId::kNavLidarMaxRange, true, "no return would be kept"},
+    {ParamId::kNavMapVbInner, ParamId::kNavMapVbOuter, true,
+     "the dead band VB_i lies inside VB_e (eq. 7)"},
+    {ParamId::kNavFootprintRear, ParamId::kNavFootprintLength, true,
+     "the rear axle lies inside the footprint"},
+    {ParamId::kBaseMaxCentralSteer, ParamId::kBaseMaxInnerSteer, false,
+     "the inner wheel turns further than the central (bicycle) angle"},
+};
+// The rule `id` is in, or nullptr.
+const ParamPairRule* find_pair_rule(std::uint16_t id);
 
 const char* param_type_name(ParamType t);
 const char* param_status_name(ParamStatus s);
@@ -109,8 +136,13 @@ class ParamStore {
 
   // Checks one assignment without applying it.
   static ParamResult check(const ParamAssignment& a, bool moving);
-  // Checks every assignment, then applies all of them, or none if any is refused.
+  // Checks every assignment, then applies all of them, or none if any is refused (one by one,
+  // then the pair rules on the values the batch would leave).
   ParamResult apply_batch(const ParamAssignment* items, std::size_t n, bool moving);
+  // The pair rules (kParamPairRules) on this store's values with items (any number, each
+  // already checked alone) put on top: kOk, or kInconsistent naming the first item of a broken
+  // rule. Changes nothing.
+  ParamResult check_together(const ParamAssignment* items, std::size_t n) const;
 
   std::uint32_t change_count() const { return change_count_; }
 

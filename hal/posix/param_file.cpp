@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -177,6 +178,29 @@ void take(const Copy& c, const std::string& path, ParamFileLoad& l) {
     }
     l.values.push_back({e.id, {d->type, v}});
   }
+  // Pairs that only make sense together (core::kParamPairRules), on what the copy leaves: the
+  // firmware would refuse the whole load, so both of a broken pair are dropped (their defaults
+  // agree) and named.
+  const core::ParamStore defaults;
+  for (core::ParamResult r = defaults.check_together(l.values.data(), l.values.size()); !r.ok();
+       r = defaults.check_together(l.values.data(), l.values.size())) {
+    const core::ParamPairRule* rule = core::find_pair_rule(r.id);
+    if (rule == nullptr) break;  // cannot happen: kInconsistent always names a rule's member
+    char why[320];
+    core::format_param_result(r, why, sizeof why);
+    const std::size_t before = l.values.size();
+    l.values.erase(std::remove_if(l.values.begin(), l.values.end(),
+                                  [rule](const core::ParamAssignment& a) {
+                                    return core::find_pair_rule(a.id) == rule;
+                                  }),
+                   l.values.end());
+    if (l.values.size() == before) break;  // cannot happen either: r.id is one of the values
+    l.dropped += before - l.values.size();
+    l.notes.push_back(at + "dropped '" +
+                      core::find_param(static_cast<std::uint16_t>(rule->lo))->name + "' and '" +
+                      core::find_param(static_cast<std::uint16_t>(rule->hi))->name +
+                      "', both back to their defaults: " + why);
+  }
 }
 
 }  // namespace
@@ -230,6 +254,17 @@ ParamFileLoad load_param_file(const std::string& path) {
     got += static_cast<std::size_t>(n);
   }
   ::close(fd);
+  return parse_param_file(bytes.data(), got, path);
+}
+
+ParamFileLoad parse_param_file(const std::uint8_t* data, std::size_t got, const std::string& path) {
+  ParamFileLoad l;
+  l.found = true;
+  if (got > 2 * kParamFileSlotSize) got = 2 * kParamFileSlotSize;  // as much as load reads
+  // The copies are parsed from a buffer of two whole slots: past `got` it holds zeros, as the
+  // one load_param_file reads into.
+  std::vector<std::uint8_t> bytes(2 * kParamFileSlotSize, 0);
+  if (got > 0) std::memcpy(bytes.data(), data, got);
   // A first-format file is shorter than one slot and has no current marker at the start.
   const bool current = got > kParamFileSlotSize || starts_with(bytes.data(), got, kMagic);
   const std::size_t at_b = current ? kParamFileSlotSize : legacy_copy_b_offset(bytes.data(), got);

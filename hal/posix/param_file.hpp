@@ -44,6 +44,8 @@ struct ParamFileLoad {
 // Reads both copies, picks the good one with the higher sequence number and takes from it what
 // this build's table accepts.
 ParamFileLoad load_param_file(const std::string& path);
+// The same for the file's bytes (`path` names it in the notes); no file access.
+ParamFileLoad parse_param_file(const std::uint8_t* data, std::size_t size, const std::string& path);
 
 class ParamFileWriter {
  public:

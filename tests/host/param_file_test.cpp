@@ -276,6 +276,47 @@ TEST(ParamFile, OutOfRangeValueIsDroppedAndTheRestLoads) {
   EXPECT_TRUE(has_note(l, "is outside this build's range")) << l.notes[0];
 }
 
+TEST(ParamFile, APairLeftOutOfOrderIsDroppedBothBackToDefaultsAndNamed) {
+  const std::string p = temp_path("pair.bin");
+  auto v = defaults();
+  const std::size_t min_i =
+      core::param_index(static_cast<std::uint16_t>(core::ParamId::kModesGraspMin));
+  const std::size_t max_i =
+      core::param_index(static_cast<std::uint16_t>(core::ParamId::kModesGraspMax));
+  const std::size_t good = tunable_index();
+  v[min_i] = 0.9;  // each in range, together out of order
+  v[max_i] = 0.5;
+  v[good] = mid_value(good);
+  write_bytes(p, encode_param_copy(1, v.data()));
+  const auto l = load_param_file(p);
+  ASSERT_TRUE(l.loaded);
+  EXPECT_EQ(l.dropped, 2u);
+  EXPECT_EQ(loaded(l, min_i), -12345.0);
+  EXPECT_EQ(loaded(l, max_i), -12345.0);
+  EXPECT_EQ(loaded(l, good), mid_value(good));
+  EXPECT_TRUE(has_note(l,
+                       "dropped 'modes.grasp_min_distance' and 'modes.grasp_max_distance', "
+                       "both back to their defaults: modes.grasp_min_distance = 0.9 is too "
+                       "large"));
+  // What is left passes the firmware's own check of a persisted load.
+  const core::ParamStore store;
+  EXPECT_TRUE(store.check_together(l.values.data(), l.values.size()).ok());
+}
+
+TEST(ParamFile, BytesParseLikeTheFileAndSurviveAnyLength) {
+  const std::vector<std::uint8_t> copy = encode_param_copy(3, defaults().data());
+  const std::string p = temp_path("bytes.bin");
+  write_bytes(p, copy);
+  const auto from_file = load_param_file(p);
+  const auto from_bytes = parse_param_file(copy.data(), copy.size(), p);
+  EXPECT_EQ(from_bytes.loaded, from_file.loaded);
+  EXPECT_EQ(from_bytes.seq, 3u);
+  EXPECT_EQ(from_bytes.values.size(), from_file.values.size());
+  EXPECT_FALSE(parse_param_file(copy.data(), 0, p).loaded);
+  std::vector<std::uint8_t> huge(3 * kParamFileSlotSize, 0xAB);  // longer than two slots
+  EXPECT_FALSE(parse_param_file(huge.data(), huge.size(), p).loaded);
+}
+
 TEST(ParamFile, DamagedCopyOfAnotherTableFallsBackToTheOtherCopy) {
   const std::string p = temp_path("other_damaged.bin");
   const std::size_t i = tunable_index();

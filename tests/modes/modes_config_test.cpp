@@ -25,6 +25,13 @@ double set_off_default(core::ParamStore& p, ParamId id) {
   double v = (d->max - d->def > d->def - d->min) ? (d->def + d->max) / 2 : (d->def + d->min) / 2;
   if (d->type != core::ParamType::Float)
     v = d->type == core::ParamType::Bool ? 1.0 - d->def : double(long(v));
+  // A parameter of a pair rule (kParamPairRules) moved alone must stay on its side of its
+  // partner: the other side of its default, then.
+  const core::ParamAssignment first{static_cast<std::uint16_t>(id), {d->type, v}};
+  if (d->type == core::ParamType::Float &&
+      core::ParamStore{}.check_together(&first, 1).status == core::ParamStatus::kInconsistent) {
+    v = v > d->def ? (d->def + d->min) / 2 : (d->def + d->max) / 2;
+  }
   const core::ParamAssignment a{static_cast<std::uint16_t>(id), {d->type, v}};
   EXPECT_TRUE(p.apply_batch(&a, 1, false).ok()) << d->name;
   EXPECT_NE(v, d->def) << d->name;
