@@ -55,6 +55,7 @@ std::string TargetLink::load(const LinkOptions& opt, const LinkSay& say) {
   if (!opt.key_path.empty()) {
     const std::string err = key_.load(opt.key_path);
     if (!err.empty()) return err;
+    if (!key_.warning().empty()) say("warning", key_.warning());
   }
   if (opt.params_path.empty()) return {};
   params_ = load_param_file(opt.params_path);

@@ -79,23 +79,22 @@ std::string unknown_param(const std::string& name) {
   return m + " ('harmoni ctl param list' shows them all)";
 }
 
-// true/false -> Bool, an integer literal -> Int, any other number -> Float.
+// true/false -> Bool, an integer literal -> Int, any other decimal number -> Float; read whole
+// (hal/posix/cli_args.hpp): " 5", "0x10", "100abc", "nan" and "inf" are no values.
 bool parse_value(const std::string& s, core::ParamValue& v) {
   if (s == "true" || s == "false") {
     v = {core::ParamType::Bool, s == "true" ? 1.0 : 0.0};
     return true;
   }
-  if (s.empty()) return false;
-  char* end = nullptr;
-  errno = 0;
-  const long long i = std::strtoll(s.c_str(), &end, 10);
-  if (errno == 0 && *end == '\0') {
-    v = {core::ParamType::Int, static_cast<double>(i)};
+  std::uint64_t u = 0;
+  const bool negative = !s.empty() && s[0] == '-';
+  const bool sign = negative || (!s.empty() && s[0] == '+');
+  if (hal::cli::parse_u64(sign ? s.substr(1) : s, u) && u <= (1ull << 53)) {
+    v = {core::ParamType::Int, negative ? -static_cast<double>(u) : static_cast<double>(u)};
     return true;
   }
-  errno = 0;
-  const double d = std::strtod(s.c_str(), &end);
-  if (*end != '\0' || end == s.c_str()) return false;
+  double d = 0.0;
+  if (!hal::cli::parse_real(s, d)) return false;
   v = {core::ParamType::Float, d};
   return true;
 }
@@ -130,6 +129,7 @@ struct Ctl {
     client.set_timeout(timeout_ms, 3);
     if (!key_path.empty()) {
       e = key.load(key_path);
+      if (!key.warning().empty()) err("warning: " + key.warning());
       if (!e.empty()) {
         err(e);
         return 2;
@@ -423,12 +423,14 @@ int cmd_ctl(int argc, char** argv) {
     return args.size() >= n && args[0] == a && (b == nullptr || args[1] == b);
   };
   if (is(2, "keygen") && args.size() == 2) {
-    const std::string e = hal::write_new_key(args[1]);
+    bool replaced = false;
+    const std::string e = hal::write_new_key(args[1], &replaced);
     if (!e.empty()) {
       err(e);
       return 1;
     }
-    std::printf("wrote a new 32-byte key to %s\n", args[1].c_str());
+    std::printf("wrote a new 32-byte key to %s%s\n", args[1].c_str(),
+                replaced ? " (replacing a damaged key file that held no key)" : "");
     return 0;
   }
   if (args.empty()) {

@@ -2,8 +2,11 @@
 #include "hal/posix/host_link_protocol.hpp"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
@@ -176,6 +179,71 @@ TEST(LinkKeyFile, KeygenWritesALoadableKeyAndRefusesToOverwrite) {
   LinkKey k;
   EXPECT_EQ(k.load(p), "");
   EXPECT_NE(write_new_key(p).find("refusing to overwrite"), std::string::npos);
+}
+
+TEST(LinkKeyFile, KeyReadableByGroupOrOthersLoadsWithAWarning) {
+  const std::string p = temp_path("open.key");
+  write_file(p, std::string(64, 'b') + "\n");
+  ASSERT_EQ(::chmod(p.c_str(), 0644), 0);
+  LinkKey k;
+  EXPECT_EQ(k.load(p), "");
+  EXPECT_TRUE(k.valid());
+  EXPECT_NE(k.warning().find("has mode 0644"), std::string::npos) << k.warning();
+  EXPECT_NE(k.warning().find("chmod 600"), std::string::npos) << k.warning();
+  ASSERT_EQ(::chmod(p.c_str(), 0600), 0);
+  EXPECT_EQ(k.load(p), "");
+  EXPECT_EQ(k.warning(), "");
+}
+
+TEST(LinkKeyFile, KeygenWritesMode0600AndLeavesNoTemporaryBehind) {
+  const std::string dir = temp_path("keygen_dir");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string p = dir + "/k.key";
+  ASSERT_EQ(write_new_key(p), "");
+  struct stat st {};
+  ASSERT_EQ(::stat(p.c_str(), &st), 0);
+  EXPECT_EQ(st.st_mode & 0777, 0600u);
+  EXPECT_EQ(st.st_size, 65);
+  std::size_t entries = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator(dir)) ++entries;
+  EXPECT_EQ(entries, 1u);
+  LinkKey k;
+  EXPECT_EQ(k.load(p), "");
+  EXPECT_EQ(k.warning(), "");
+}
+
+TEST(LinkKeyFile, KeygenReplacesAZeroByteOrShortKeyLeftByAFailedOne) {
+  for (const std::string& left :
+       {std::string(), std::string("0123456789abcdef"), std::string(40, 'a')}) {
+    const std::string p = temp_path("left.key");
+    write_file(p, left);
+    bool replaced = false;
+    ASSERT_EQ(write_new_key(p, &replaced), "") << left.size() << " bytes";
+    EXPECT_TRUE(replaced);
+    LinkKey k;
+    EXPECT_EQ(k.load(p), "");
+    EXPECT_TRUE(k.valid());
+  }
+}
+
+TEST(LinkKeyFile, KeygenKeepsAValidKeyAFileThatIsNoKeyAndASymlink) {
+  const std::string valid = temp_path("valid.key");
+  write_file(valid, std::string(32, '\x11'));  // raw bytes: valid although short of 64
+  bool replaced = true;
+  EXPECT_NE(write_new_key(valid, &replaced).find("refusing to overwrite an existing key"),
+            std::string::npos);
+  EXPECT_FALSE(replaced);
+  EXPECT_EQ(std::filesystem::file_size(valid), 32u);
+  const std::string doc = temp_path("notes.txt");
+  write_file(doc, std::string(500, 'x'));
+  EXPECT_NE(write_new_key(doc).find("not a key is there"), std::string::npos);
+  EXPECT_EQ(std::filesystem::file_size(doc), 500u);
+  const std::string link = temp_path("link.key");
+  std::remove(link.c_str());
+  ASSERT_EQ(::symlink(doc.c_str(), link.c_str()), 0);
+  EXPECT_NE(write_new_key(link).find("not a regular file"), std::string::npos);
+  EXPECT_EQ(std::filesystem::file_size(doc), 500u);
 }
 
 }  // namespace
