@@ -7,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cctype>
 #include <cerrno>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -30,12 +31,24 @@ inline void set_defaults(CLI::App& app) {
   app.option_defaults()->disable_flag_override();
 }
 
+// An option given with an empty value ("--log ''", "--log="): "FLAG needs a value, got an empty
+// one". A flag without a value (--json) is not one of them.
+inline void refuse_empty_values(const CLI::App& app) {
+  for (const CLI::Option* o : app.get_options()) {
+    if (!o->nonpositional() || o->get_type_size_min() == 0 || o->count() == 0) continue;
+    for (const std::string& v : o->results()) {
+      if (v.empty()) throw BadValue(o->get_name() + " needs a value, got an empty one");
+    }
+  }
+}
+
 // Parses args (without the program or command name). Returns -1 when the caller goes on, or
 // the exit status: 0 after --help (usage printed), 2 after a bad argument (one line printed).
 inline int parse(CLI::App& app, const std::vector<std::string>& args) {
   std::vector<std::string> reversed(args.rbegin(), args.rend());  // CLI11 pops from the back
   try {
     app.parse(reversed);
+    refuse_empty_values(app);
   } catch (const CLI::CallForHelp&) {
     std::fputs(app.help().c_str(), stdout);  // the selected subcommand's help, if one was named
     return 0;
@@ -82,6 +95,42 @@ inline bool parse_u64(const std::string& s, std::uint64_t& out) {
   return errno == 0 && *end == '\0';
 }
 
+// A decimal number as a person writes it: [+-]digits[.digits][e[+-]digits], or .5; nothing
+// around it. No hex ("0x10"), no "inf" or "nan", no spaces (strtod takes all three).
+inline bool is_decimal(const std::string& s) {
+  std::size_t i = 0;
+  const auto digits = [&s, &i] {
+    const std::size_t from = i;
+    while (i < s.size() && s[i] >= '0' && s[i] <= '9') ++i;
+    return i - from;
+  };
+  if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+  std::size_t n = digits();
+  if (i < s.size() && s[i] == '.') {
+    ++i;
+    n += digits();
+  }
+  if (n == 0) return false;
+  if (i < s.size() && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < s.size() && (s[i] == '+' || s[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == s.size();
+}
+
+// A finite decimal number (is_decimal), read whole: "100abc", " 5", "0x10", "nan", "1e999"
+// refused.
+inline bool parse_real(const std::string& s, double& out) {
+  if (!is_decimal(s)) return false;
+  char* end = nullptr;
+  errno = 0;
+  const double v = std::strtod(s.c_str(), &end);
+  if (errno == ERANGE || *end != '\0' || !std::isfinite(v)) return false;
+  out = v;
+  return true;
+}
+
 // --seed N and the like: "FLAG needs a whole number, got 'TEXT'".
 inline CLI::Option* add_u64(CLI::App& app, const std::string& flag, std::uint64_t& out,
                             const std::string& help) {
@@ -102,7 +151,7 @@ inline CLI::Option* add_duration(CLI::App& app, const std::string& flag, double&
       .add_option_function<std::string>(
           flag,
           [&out_s, flag](const std::string& v) {
-            if (!parse_duration_s(v.c_str(), out_s)) {
+            if (!is_decimal(v) || !parse_duration_s(v.c_str(), out_s)) {
               throw BadValue(flag + " needs seconds (0 < s <= 86400), got '" + v + "'");
             }
           },
@@ -117,7 +166,7 @@ inline CLI::Option* add_run_length(CLI::App& app, const std::string& flag, doubl
       .add_option_function<std::string>(
           flag,
           [&out_s, flag](const std::string& v) {
-            if (!parse_run_length_s(v.c_str(), out_s)) {
+            if (!is_decimal(v) || !parse_run_length_s(v.c_str(), out_s)) {
               throw BadValue(flag +
                              " needs a duration in seconds (0.001 <= s <= 86400: at least one "
                              "frame), got '" +

@@ -142,8 +142,8 @@ int main(int argc, char** argv) {
                          ->type_name("TRACE");
   auto* synth = hc::add_run_length(app, "--synthetic", synthetic_s,
                                    "the executive at 1 kHz on synthetic input for SECONDS");
-  hc::add_u64(app, "--seed", opt.seed, "the synthetic input's seed (default 1)");
-  app.add_option("--log", opt.log_path, "write the log here")->type_name("FILE");
+  auto* seed = hc::add_u64(app, "--seed", opt.seed, "the synthetic input's seed (default 1)");
+  auto* log = app.add_option("--log", opt.log_path, "write the log here")->type_name("FILE");
   auto* link =
       app.add_option("--link", opt.link, "serve the host link (UDP; port 0 picks a free one)")
           ->type_name("ADDR:PORT");
@@ -171,6 +171,16 @@ int main(int argc, char** argv) {
   if ((link->count() + key->count() + params->count() + linger->count()) > 0 &&
       synth->count() == 0) {
     std::fprintf(stderr, "harmoni-fw: --link, --key, --params and --linger go with --synthetic\n");
+    return 2;
+  }
+  if (seed->count() > 0 && synth->count() == 0) {
+    std::fprintf(stderr,
+                 "harmoni-fw: --seed goes with --synthetic (a trace brings its own input)\n");
+    return 2;
+  }
+  if (log->count() > 0 && jitter->count() > 0) {
+    std::fprintf(stderr,
+                 "harmoni-fw: --jitter-test runs no controller and writes no log: drop --log\n");
     return 2;
   }
   if (replay_opt->count() > 0) return replay(trace_path, opt.log_path);

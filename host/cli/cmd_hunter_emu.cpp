@@ -51,9 +51,7 @@ int cmd_hunter_emu(int argc, char** argv) {
   app.add_option_function<std::string>(
          "--seconds",
          [&seconds](const std::string& v) {
-           char* end = nullptr;
-           seconds = std::strtod(v.c_str(), &end);
-           if (end == v.c_str() || *end != '\0' || !(seconds >= 0.0) || seconds > 1e7) {
+           if (!hal::cli::parse_real(v, seconds) || !(seconds >= 0.0) || seconds > 1e7) {
              throw hal::cli::BadValue(
                  "--seconds needs seconds (0 <= s <= 1e7; 0: until "
                  "SIGINT/SIGTERM), got '" +

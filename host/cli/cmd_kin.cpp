@@ -39,10 +39,8 @@ bool parse_q(const char* text, pk::JointVector& q) {
     }
     std::memcpy(item, s, len);
     item[len] = '\0';
-    char* end = nullptr;
-    errno = 0;
-    const double v = std::strtod(item, &end);
-    if (len == 0 || end != item + len || errno == ERANGE || !std::isfinite(v)) {
+    double v = 0.0;
+    if (!hal::cli::parse_real(item, v)) {
       std::fprintf(stderr, "harmoni kin: --q value %d '%s' is not a number (rad)\n", n + 1, item);
       return false;
     }

@@ -300,16 +300,28 @@ int cmd_log(int argc, char** argv) {
   int timeout_ms = 1000;
   CLI::App app{kDescription, "harmoni log"};
   hal::cli::set_defaults(app);
-  app.add_option("-o", out, "the output: a directory (csv) or a file (report, download)")
-      ->type_name("DIR|FILE");
-  app.add_option("--link", endpoint, "download from this target (default 127.0.0.1:47800)")
-      ->type_name("ADDR:PORT");
-  hal::cli::add_ms(app, "--timeout", timeout_ms, 10, 60000,
-                   "how long to wait for each answer (default 1000)");
+  CLI::Option* out_opt =
+      app.add_option("-o", out, "the output: a directory (csv) or a file (report, download)")
+          ->type_name("DIR|FILE");
+  CLI::Option* link_opt =
+      app.add_option("--link", endpoint, "download from this target (default 127.0.0.1:47800)")
+          ->type_name("ADDR:PORT");
+  CLI::Option* timeout_opt = hal::cli::add_ms(app, "--timeout", timeout_ms, 10, 60000,
+                                              "how long to wait for each answer (default 1000)");
   app.add_option("command", pos, "info FILE, csv FILE, report FILE or download")
       ->type_name("COMMAND");
   if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
   const std::string sub = pos.empty() ? "" : pos[0];
+  // A flag that does nothing in the chosen command is a mistake, not something to ignore.
+  if (!sub.empty() && sub != "download" && link_opt->count() + timeout_opt->count() > 0) {
+    log_err(std::string(link_opt->count() > 0 ? "--link" : "--timeout") +
+            " goes with log download, not log " + sub);
+    return 2;
+  }
+  if (sub == "info" && out_opt->count() > 0) {
+    log_err("log info prints to stdout: -o goes with csv, report and download");
+    return 2;
+  }
   if (sub == "info" && pos.size() == 2 && out.empty()) return log_info(pos[1]);
   if ((sub == "csv" || sub == "report") && pos.size() == 2) {
     if (out.empty()) {

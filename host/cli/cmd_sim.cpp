@@ -165,6 +165,17 @@ int cmd_sim(int argc, char** argv) {
     opt.robot = std::move(r.robot);
   }
   if (!write_map.empty()) {
+    // --write-map writes the map and exits: a flag for the run would do nothing.
+    for (const CLI::Option* o : app.get_options()) {
+      const std::string n = o->get_name();
+      if (o->count() > 0 && o->nonpositional() && n != "--write-map" && n != "--scenario") {
+        std::fprintf(stderr,
+                     "harmoni sim: --write-map writes the map and exits: %s does nothing "
+                     "with it\n",
+                     n.c_str());
+        return 2;
+      }
+    }
     auto grid = std::make_unique<nav::OccupancyGrid>();
     std::string err = hal::scenario_map(opt.scenario, *grid);
     if (err.empty()) err = hal::write_ros_map(*grid, write_map);
@@ -177,6 +188,12 @@ int cmd_sim(int argc, char** argv) {
   }
   if (!quiet) {
     opt.progress = [](const std::string& line) { std::fprintf(stderr, "%s\n", line.c_str()); };
+  }
+  if (fast->count() > 0 && opt.link.link.empty()) {
+    std::fprintf(stderr,
+                 "harmoni sim: --fast only matters with --link (without it the run is "
+                 "as fast as it goes)\n");
+    return 2;
   }
   if (opt.linger_s > 0.0 && opt.link.link.empty()) {
     std::fprintf(stderr, "harmoni sim: --linger keeps the host link answering: give --link too\n");

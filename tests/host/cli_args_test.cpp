@@ -117,6 +117,91 @@ TEST(CliArgs, BadDurationsAreRefusedByTheSharedChecks) {
                  {"--timeout", "'99999'"});
 }
 
+// Numbers are read whole and range-checked everywhere: one row per program, flag and bad value,
+// each refused with the flag and the value named (issue 18).
+TEST(CliArgs, NumbersAreReadWholeAndRangeChecked) {
+  struct Row {
+    bool fw;           // harmoni-fw, else harmoni
+    std::string args;  // the whole command line after the program
+    std::string want;  // in the one line on stderr
+  };
+  const std::vector<Row> rows = {
+      {true, "--synthetic ' 1'", "' 1'"},    // strtod skips leading spaces
+      {true, "--synthetic 0x10", "'0x10'"},  // strtod reads hex
+      {true, "--synthetic 1abc", "'1abc'"},
+      {true, "--synthetic nan", "'nan'"},
+      {true, "--synthetic inf", "'inf'"},
+      {true, "--synthetic 1 --linger ' 2'", "--linger"},
+      {false, "sim --max-time 5s", "'5s'"},
+      {false, "sim --max-time 0x1p3", "'0x1p3'"},
+      {false, "sim --seed 7.5", "'7.5'"},    // not silently 7
+      {false, "sim --seed ' -1'", "' -1'"},  // not 2^64-1
+      {false, "sim --seed 100abc", "'100abc'"},
+      {false, "trace synth --frames 7.5 -o x.trace", "'7.5'"},
+      {false, "trace synth --frames nan -o x.trace", "'nan'"},
+      {false, "trace synth --frames ' 5' -o x.trace", "' 5'"},
+      {false, "hunter-emu --can vcan0 --seconds ' 5'", "' 5'"},
+      {false, "hunter-emu --can vcan0 --seconds 0x10", "'0x10'"},
+      {false, "hunter-emu --can vcan0 --seconds nan", "'nan'"},
+      {false, "kin fk --q 0,0,0,0,0,0,0x1", "'0x1'"},
+      {false, "kin fk --q 0,0,0,0,0,0,nan", "'nan'"},
+      {false, "kin fk --q 0,0,0,0,0,0,1e999", "'1e999'"},
+      {false, "ctl --timeout 10.5 status", "'10.5'"},
+      {false, "ctl --timeout ' 100' status", "' 100'"},
+      {false, "ctl param set log.cycle_divider 0x10", "'0x10'"},
+      {false, "ctl param set log.cycle_divider ' 5'", "' 5'"},
+      {false, "ctl param set log.cycle_divider 100abc", "'100abc'"},
+      {false, "ctl param set log.cycle_divider nan", "'nan'"},
+      {false, "ctl param set log.cycle_divider inf", "'inf'"},
+      {false, "ctl param set log.cycle_divider 1e999", "'1e999'"},
+  };
+  for (const Row& r : rows) {
+    const std::string cmd = r.fw ? "harmoni-fw" : "harmoni " + r.args.substr(0, r.args.find(' '));
+    expect_refused(r.fw ? fw(r.args) : tool(r.args), cmd + " " + r.args, {cmd + ": ", r.want});
+  }
+}
+
+TEST(CliArgs, EmptyValuesAreRefusedNamingTheFlag) {
+  for (const std::string& args :
+       {std::string("sim --log ''"), std::string("sim --trace ''"),
+        std::string("sim --scenario ''"), std::string("sim --robot ''"),
+        std::string("replay t.trace --out ''"), std::string("trace synth --frames 5 -o ''"),
+        std::string("log csv x.hlog -o ''"), std::string("ctl --link '' status"),
+        std::string("kin fk --q ''"), std::string("hunter-emu --can ''")}) {
+    const std::string cmd = args.substr(0, args.find(' '));
+    std::string flag = args.substr(0, args.find(" ''"));
+    flag = flag.substr(flag.rfind(' ') + 1);
+    expect_refused(tool(args), "harmoni " + args,
+                   {"harmoni " + cmd + ": ", flag + " needs a value, got an empty one"});
+  }
+  expect_refused(fw("--synthetic 1 --log ''"), "harmoni-fw --log ''",
+                 {"--log needs a value, got an empty one"});
+  expect_refused(fw("--replay ''"), "harmoni-fw --replay ''",
+                 {"--replay needs a value, got an empty one"});
+}
+
+TEST(CliArgs, FlagsThatDoNothingInTheChosenModeAreRefused) {
+  const std::vector<std::pair<std::string, std::string>> tool_rows = {
+      {"sim --write-map m.yaml --log x.hlog", "--log does nothing with it"},
+      {"sim --write-map m.yaml --max-time 5", "--max-time does nothing with it"},
+      {"sim --write-map m.yaml --seed 3", "--seed does nothing with it"},
+      {"sim --fast", "--fast only matters with --link"},
+      {"log info x.hlog --link 127.0.0.1:1", "--link goes with log download, not log info"},
+      {"log csv x.hlog -o d --timeout 50", "--timeout goes with log download, not log csv"},
+      {"log info x.hlog -o out.txt", "-o goes with csv, report and download"},
+  };
+  for (const auto& [args, want] : tool_rows) {
+    const std::string cmd = args.substr(0, args.find(' '));
+    expect_refused(tool(args), "harmoni " + args, {"harmoni " + cmd + ": ", want});
+  }
+  expect_refused(fw("--replay t.trace --seed 3"), "harmoni-fw --replay --seed",
+                 {"--seed goes with --synthetic"});
+  expect_refused(fw("--jitter-test 1 --seed 3"), "harmoni-fw --jitter-test --seed",
+                 {"--seed goes with --synthetic"});
+  expect_refused(fw("--jitter-test 1 --log x.hlog"), "harmoni-fw --jitter-test --log",
+                 {"--jitter-test", "drop --log"});
+}
+
 TEST(CliArgs, HelpListsTheCommandsAndEveryCommandsHelpExitsZero) {
   for (const std::string& args : {std::string("--help"), std::string("-h"), std::string("help")}) {
     const Outcome top = tool(args);
