@@ -25,6 +25,13 @@ struct TomlFields {
 // NaN for any other node.
 double toml_number(const toml::node& n);
 
+// What toml++ 3.3 (Debian 12's) must not be given: it reaches TOML_UNREACHABLE, undefined
+// behaviour in a release build, for a character that is not ASCII where it looks for
+// whitespace (marzer/tomlplusplus#190; found by tests/fuzz). TOML allows such characters only in
+// strings and comments, so one anywhere else is refused here first, and so is one right after a
+// line-ending backslash in a """ string. Returns "" or "LINE: what is wrong".
+std::string toml_text_check(const std::string& text);
+
 // Parses `text` (`source` names it in toml++'s own messages); returns "" on success, else
 // "LINE: what is wrong".
 std::string parse_toml_fields(const std::string& text, const std::string& source, TomlFields& out);

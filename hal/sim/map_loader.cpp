@@ -55,7 +55,9 @@ bool parse_number(const std::string& text, double& v) {
 }  // namespace
 
 MapLoadResult parse_map_yaml(const std::string& text, MapYaml& out) {
-  std::istringstream in(text);
+  // A UTF-8 byte order mark (some Windows editors write one) is read as what it is: no text.
+  const bool bom = text.compare(0, 3, "\xEF\xBB\xBF") == 0;
+  std::istringstream in(bom ? text.substr(3) : text);
   std::string line;
   std::set<std::string> seen;
   int lineno = 0;
@@ -166,7 +168,12 @@ MapLoadResult decode_pgm(const std::string& bytes, const MapYaml& meta, nav::Occ
     if (bytes.size() - std::min(pos, bytes.size()) < n)
       return fail("the PGM data is shorter than " + std::to_string(w) + " x " + std::to_string(h) +
                   " pixels (" + std::to_string(bytes.size() - pos) + " bytes)");
-    for (std::size_t i = 0; i < n; ++i) pixels[i] = static_cast<unsigned char>(bytes[pos + i]);
+    for (std::size_t i = 0; i < n; ++i) {
+      pixels[i] = static_cast<unsigned char>(bytes[pos + i]);
+      if (pixels[i] > maxval)
+        return fail("PGM pixel " + std::to_string(i) + " is " + std::to_string(pixels[i]) +
+                    ", above the header's maximum value " + std::to_string(maxval));
+    }
   } else {
     for (std::size_t i = 0; i < n; ++i) {
       std::string tok;

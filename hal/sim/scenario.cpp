@@ -5,6 +5,7 @@
 #include <cstring>
 #include <fstream>
 #include <iterator>
+#include <optional>
 #include <set>
 
 #include "hal/common/toml_fields.hpp"
@@ -48,7 +49,22 @@ class Reader {
       out = *f->node->value<std::string>();
     }
   }
-  void array(const std::string& key, std::vector<double>& out) {
+  // An optional whole number lo..hi: 7.5 or 7.0e0 is refused, not cut to 7.
+  void whole(const std::string& key, unsigned& out, unsigned lo, unsigned hi) {
+    const TomlField* f = use(key);
+    if (f == nullptr || !error_.empty()) return;
+    const std::optional<std::int64_t> v = f->node->value_exact<std::int64_t>();
+    if (!f->node->is_integer() || !v) {
+      fail(*f, "must be a whole number");
+    } else if (*v < static_cast<std::int64_t>(lo) || *v > static_cast<std::int64_t>(hi)) {
+      fail(*f, "= " + std::to_string(*v) + " is outside [" + std::to_string(lo) + ", " +
+                   std::to_string(hi) + "]");
+    } else {
+      out = static_cast<unsigned>(*v);
+    }
+  }
+  // An array of finite numbers, each lo..hi.
+  void array(const std::string& key, std::vector<double>& out, double lo, double hi) {
     const TomlField* f = use(key);
     if (f == nullptr || !error_.empty()) return;
     const toml::array* a = f->node->as_array();
@@ -60,9 +76,16 @@ class Reader {
     }
     if (!numbers) {
       fail(*f, "must be an array of numbers");
-    } else {
-      out = v;
+      return;
     }
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      if (!(v[i] >= lo && v[i] <= hi)) {
+        fail(*f, "item " + std::to_string(i + 1) + " = " + fmt(v[i]) + " is outside [" + fmt(lo) +
+                     ", " + fmt(hi) + "]");
+        return;
+      }
+    }
+    out = v;
   }
   void fail(const TomlField& f, const std::string& what) {
     if (error_.empty()) error_ = "line " + std::to_string(f.line) + ": " + f.key + " " + what;
@@ -126,12 +149,10 @@ std::string parse_scenario(const std::string& text, const std::string& base_dir,
   r.number("start.y", s.start_y_m, -100.0, 100.0);
   r.number("start.yaw_deg", yaw_deg, -360.0, 360.0);
   s.start_yaw_rad = yaw_deg * kDegToRad;
-  double marker = s.marker_id;
   r.number("object.x", s.object_x_m, -100.0, 100.0);
   r.number("object.y", s.object_y_m, -100.0, 100.0);
-  r.number("object.z", s.object_z_m, 0.0, 1.0);
-  r.number("object.marker_id", marker, 0.0, 1023.0);
-  s.marker_id = static_cast<unsigned>(marker);
+  r.number("object.z", s.object_z_m, 0.0, 1.0);  // the top of its stand: not below the floor
+  r.whole("object.marker_id", s.marker_id, 0, 1023);
   // One table per obstacle, [obstacles.NAME], in file order.
   for (const TomlField& table : doc.tables) {
     if (table.key.rfind("obstacles.", 0) != 0) continue;
@@ -163,7 +184,7 @@ std::string parse_scenario(const std::string& text, const std::string& base_dir,
     r.fail(*f, "must be one table per obstacle: [obstacles.NAME]");
   }
   std::vector<double> path;
-  r.array("operator.path", path);
+  r.array("operator.path", path, -100.0, 100.0);
   if (!path.empty()) {
     if (path.size() % 2 != 0) r.fail_plain("operator.path must hold x, y pairs");
     s.operator_path.clear();
@@ -176,8 +197,89 @@ std::string parse_scenario(const std::string& text, const std::string& base_dir,
   r.check_unused();
   if (!r.error().empty()) return r.error();
   if (s.name.empty()) return "the scenario has no name (name = \"...\")";
+  if (std::string e = check_scenario_layout(s); !e.empty()) return e;
   out = s;
   return {};
+}
+
+std::string check_scenario_layout(const Scenario& s) {
+  const auto in_room = [&s](double x, double y) {
+    return x >= 0.0 && x <= s.room_x_m && y >= 0.0 && y <= s.room_y_m;
+  };
+  char b[256];
+  if (!in_room(s.start_x_m, s.start_y_m)) {
+    std::snprintf(b, sizeof b, "start.x, start.y = (%g, %g) is outside the room [0, %g] x [0, %g]",
+                  s.start_x_m, s.start_y_m, s.room_x_m, s.room_y_m);
+    return b;
+  }
+  if (!in_room(s.object_x_m, s.object_y_m)) {
+    std::snprintf(b, sizeof b,
+                  "object.x, object.y = (%g, %g) is outside the room [0, %g] x [0, %g]",
+                  s.object_x_m, s.object_y_m, s.room_x_m, s.room_y_m);
+    return b;
+  }
+  for (const Obstacle& o : s.obstacles) {
+    if (std::fabs(s.start_x_m - o.x_m) <= o.size_x_m / 2 &&
+        std::fabs(s.start_y_m - o.y_m) <= o.size_y_m / 2) {
+      std::snprintf(b, sizeof b, "start.x, start.y = (%g, %g) is inside obstacles.%s", s.start_x_m,
+                    s.start_y_m, o.name.c_str());
+      return b;
+    }
+  }
+  return {};
+}
+
+std::string check_scenario_map(const Scenario& s, const nav::OccupancyGrid& map, double goal_x_m,
+                               double goal_y_m) {
+  const nav::GridGeometry& g = map.geometry;
+  char b[320];
+  const double x1 = g.origin_x_m + g.width * g.resolution_m;
+  const double y1 = g.origin_y_m + g.height * g.resolution_m;
+  if (g.origin_x_m > 0.0 || g.origin_y_m > 0.0 || x1 < s.room_x_m || y1 < s.room_y_m) {
+    std::snprintf(b, sizeof b,
+                  "the map covers [%g, %g] x [%g, %g] m, not the whole room (room.size_x = %g, "
+                  "room.size_y = %g)",
+                  g.origin_x_m, x1, g.origin_y_m, y1, s.room_x_m, s.room_y_m);
+    return b;
+  }
+  int sx = 0, sy = 0, gx = 0, gy = 0;
+  g.world_to_cell(s.start_x_m, s.start_y_m, sx, sy);
+  g.world_to_cell(goal_x_m, goal_y_m, gx, gy);
+  if (!g.contains(sx, sy)) return "start.x, start.y is off the map";
+  if (map.at(sx, sy) == nav::kOccOccupied) {
+    std::snprintf(b, sizeof b, "start.x, start.y = (%g, %g) is in an occupied cell of the map",
+                  s.start_x_m, s.start_y_m);
+    return b;
+  }
+  std::snprintf(b, sizeof b,
+                "the goal (the pre-grasp pose (%g, %g) for object.x, object.y = (%g, %g)) ",
+                goal_x_m, goal_y_m, s.object_x_m, s.object_y_m);
+  const std::string goal = b;
+  if (!g.contains(gx, gy)) return goal + "is off the map";
+  if (map.at(gx, gy) == nav::kOccOccupied) return goal + "is in an occupied cell of the map";
+  // Flood fill from the start through cells that are not occupied.
+  std::vector<bool> seen(static_cast<std::size_t>(g.cells()), false);
+  std::vector<int> todo{g.index(sx, sy)};
+  seen[static_cast<std::size_t>(todo.back())] = true;
+  const int dx[] = {1, -1, 0, 0};
+  const int dy[] = {0, 0, 1, -1};
+  while (!todo.empty()) {
+    const int i = todo.back();
+    todo.pop_back();
+    if (i == g.index(gx, gy)) return {};
+    const int cx = i % g.width;
+    const int cy = i / g.width;
+    for (int k = 0; k < 4; ++k) {
+      const int nx = cx + dx[k];
+      const int ny = cy + dy[k];
+      if (!g.contains(nx, ny) || map.at(nx, ny) == nav::kOccOccupied) continue;
+      const auto n = static_cast<std::size_t>(g.index(nx, ny));
+      if (seen[n]) continue;
+      seen[n] = true;
+      todo.push_back(static_cast<int>(n));
+    }
+  }
+  return goal + "cannot be reached from start.x, start.y on the map: occupied cells close it off";
 }
 
 std::string load_scenario(const std::string& path, Scenario& out) {

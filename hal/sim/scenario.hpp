@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "firmware/nav/nav_types.hpp"
+
 namespace harmoni::hal {
 
 enum class ObstacleKind {
@@ -48,5 +50,15 @@ struct Scenario {
 std::string parse_scenario(const std::string& text, const std::string& base_dir, Scenario& out);
 std::string load_scenario(const std::string& path, Scenario& out);
 Scenario paper_scenario();
+
+// The layout's sanity on its own (parse_scenario runs it): the start and the object inside the
+// room, the start not inside an obstacle. Returns "" or a sentence naming the field.
+std::string check_scenario_layout(const Scenario& s);
+// The layout against the map the planner will get: the map covers the room, the start is on it
+// and in a cell that is not occupied, and the goal (the pre-grasp base pose, goal_x/y_m) can be
+// reached from the start through cells that are not occupied (a 4-connected flood fill; the
+// footprint is the planner's business). Returns "" or a sentence naming the field.
+std::string check_scenario_map(const Scenario& s, const nav::OccupancyGrid& map, double goal_x_m,
+                               double goal_y_m);
 
 }  // namespace harmoni::hal

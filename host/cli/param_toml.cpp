@@ -18,6 +18,12 @@ std::string read_param_toml(const std::string& path,
   std::ifstream f(path);
   if (!f) return "cannot read '" + path + "': " + std::strerror(errno);
   const std::string text{std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>()};
+  return parse_param_toml(text, path, unknown, out);
+}
+
+std::string parse_param_toml(const std::string& text, const std::string& path,
+                             const std::function<std::string(const std::string&)>& unknown,
+                             std::vector<ParamTomlEntry>& out) {
   hal::TomlFields doc;
   const std::string e = hal::parse_toml_fields(text, path, doc);
   if (!e.empty()) return path + ":" + e;
@@ -35,6 +41,14 @@ std::string read_param_toml(const std::string& path,
       t.value = {core::ParamType::Int, hal::toml_number(v)};
     } else if (v.is_floating_point()) {
       t.value = {core::ParamType::Float, hal::toml_number(v)};
+      if (!std::isfinite(t.value.value)) {
+        const double x = t.value.value;
+        return at + field.key + " = " +
+               (std::isnan(x) ? "nan"
+                : x > 0       ? "inf"
+                              : "-inf") +
+               " is not a finite number";
+      }
     } else {
       return at + field.key + " needs a number, true or false";
     }

@@ -23,6 +23,10 @@ struct ParamTomlEntry {
 std::string read_param_toml(const std::string& path,
                             const std::function<std::string(const std::string&)>& unknown,
                             std::vector<ParamTomlEntry>& out);
+// The same for a file's text (`path` names it in the errors); no file access.
+std::string parse_param_toml(const std::string& text, const std::string& path,
+                             const std::function<std::string(const std::string&)>& unknown,
+                             std::vector<ParamTomlEntry>& out);
 
 // Every parameter of the table with its value and, above it, a comment with its description,
 // range and unit; the first line names where the values came from (`source`) and the table's

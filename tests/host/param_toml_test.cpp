@@ -122,5 +122,25 @@ TEST(ParamToml, AFloatKeepsItsDecimalPoint) {
   EXPECT_EQ(param_toml_value(bo, 1.0), "true");
 }
 
+TEST(ParamToml, NanAndInfinityAreRefusedAtTheirLine) {
+  const core::ParamDef& fl = first_of(core::ParamType::Float);
+  const core::ParamDef& in = first_of(core::ParamType::Int);
+  std::vector<ParamTomlEntry> e;
+  EXPECT_EQ(parse_param_toml(std::string(fl.name) + " = nan\n", "f.toml", unknown, e),
+            std::string("f.toml:1: ") + fl.name + " = nan is not a finite number");
+  EXPECT_EQ(parse_param_toml(std::string("\n") + in.name + " = -inf\n", "f.toml", unknown, e),
+            std::string("f.toml:2: ") + in.name + " = -inf is not a finite number");
+  EXPECT_TRUE(e.empty());
+}
+
+TEST(ParamToml, AUtf8ByteOrderMarkIsRead) {
+  const core::ParamDef& in = first_of(core::ParamType::Int);
+  std::vector<ParamTomlEntry> e;
+  EXPECT_EQ(
+      parse_param_toml("\xEF\xBB\xBF" + std::string(in.name) + " = 7\n", "f.toml", unknown, e), "");
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_EQ(e[0].value.value, 7.0);
+}
+
 }  // namespace
 }  // namespace harmoni::cli

@@ -9,7 +9,7 @@ target_link_libraries(harmoni_sim_tests PRIVATE harmoni_test_support harmoni_sim
 gtest_discover_tests(harmoni_sim_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 
 # The main job end to end (issue 7), and the CLI as a user runs it.
-add_executable(harmoni_sim_job_tests sim_main_job_test.cpp)
+add_executable(harmoni_sim_job_tests sim_main_job_test.cpp scenario_checks_test.cpp)
 target_link_libraries(harmoni_sim_job_tests PRIVATE harmoni_test_support harmoni_sim_runner)
 gtest_discover_tests(harmoni_sim_job_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600)

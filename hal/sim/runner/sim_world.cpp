@@ -84,6 +84,7 @@ std::string SimWorld::init(app::Controller& ctl, TraceInit& init) {
   if (const char* e = ctl.set_map(*grid_)) return std::string("the planner refused the map: ") + e;
   nav::Pose2 goal;
   pregrasp_pose(sc_, goal.x_m, goal.y_m, goal.yaw_rad, opt_.robot);
+  if (std::string e = check_scenario_map(sc_, *grid_, goal.x_m, goal.y_m); !e.empty()) return e;
   ctl.set_goal(goal);
   init = TraceInit{grid_, true, goal};
   return {};
