@@ -160,11 +160,17 @@ cmd_test_extended() {
   build/release/bin/harmoni replay tests/data/synthetic_seed1.trace --out build/fuzz-corpus/seed.hlog \
     >/dev/null
   head -c 16384 build/fuzz-corpus/seed.hlog >build/fuzz-corpus/fuzz_log_reader/seed.hlog
+  # Every other target's seed, made by this build's own writers (tests/fuzz/fuzz_seeds.cpp).
+  build/release/bin/harmoni-fuzz-seeds build/fuzz-corpus
   for f in build/release/bin/fuzz_*; do
     [ -x "$f" ] || continue
     log "test-extended: $f for ${secs} s"
-    "$f" -max_total_time="$secs" -seed=1 -print_final_stats=1 \
-      "build/fuzz-corpus/$(basename "$f")" 2>&1 | grep -E "^(#[0-9]+[[:space:]]+DONE|Done|stat::)|ERROR|SUMMARY"
+    # -fork keeps going past a finding (each is written as crash-*/oom-*): the last status line
+    # gives the executions per second, the coverage and the crash/oom counts.
+    mkdir -p "build/fuzz-corpus/$(basename "$f")"
+    "$f" -max_total_time="$secs" -seed=1 -fork=1 -ignore_crashes=1 -ignore_ooms=1 \
+      -artifact_prefix="build/fuzz-corpus/$(basename "$f")-" \
+      "build/fuzz-corpus/$(basename "$f")" 2>&1 | grep -E "^#[0-9]+:|ERROR|SUMMARY" | tail -n 4
   done
   log "test-extended: the paper task, conditions x seeds ${SEEDS:-1 2 3 4 5}"
   printf '%-12s %4s  %-9s %8s %8s %10s %10s %6s %8s\n' condition seed completed nav_s manip_s \
