@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -58,6 +59,8 @@ class HostLinkE2E : public ::testing::TestWithParam<TargetKind> {
     dir_ = temp_dir();
     key_ = dir_ + "/link.key";
     if (read_text(key_).empty()) write_text(key_, std::string(64, 'c') + "\n");
+    // As keygen leaves it: a key others can read loads with a warning on stderr.
+    ::chmod(key_.c_str(), 0600);
     ASSERT_TRUE(fw_.start(60, "--key " + key_)) << fw_.output();
     base_ = fw_.link() + " --key " + key_ + " ";
   }
