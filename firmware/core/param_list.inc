@@ -10,8 +10,8 @@ HARMONI_PARAM(kArmTauRateLimit, 3, "arm.safety.tau_rate_limit", Float, 1.0, 0.01
               "Largest change of any commanded joint torque in one 1 ms cycle")
 HARMONI_PARAM(kArmMovingThreshold, 4, "arm.safety.moving_threshold", Float, 0.02, 0.001, 0.5, "rad/s", false,
               "Joint speed above which an arm counts as moving (non-live parameters are refused)")
-HARMONI_PARAM(kArmStateTimeout, 5, "arm.safety.state_timeout", Int, 20, 2, 100, "frames", false,
-              "An arm state older than this many frames counts as lost")
+HARMONI_PARAM(kArmStateTimeout, 5, "arm.safety.state_timeout", Int, 15, 2, 100, "frames", false,
+              "An arm state older than this many frames counts as lost (15: the base command is zero 16 ms after the last good state)")
 // --- log ---
 HARMONI_PARAM(kLogCycleDivider, 20, "log.cycle_divider", Int, 10, 1, 1000, "frames", false,
               "A cycle record is logged every this many frames")

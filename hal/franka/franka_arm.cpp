@@ -116,6 +116,7 @@ struct FrankaArm::Impl {
   // The FCI loop thread's own (no sharing while the loop runs).
   std::uint64_t seq = 0;
   std::uint64_t last_fresh_ns = 0;
+  bool commanded = false;  // a fresh command arrived since this loop started
   bool finished_stale = false;
   franka::Errors last_errors;
 };
@@ -159,10 +160,14 @@ franka::Torques FrankaArm::Impl::on_cycle(const franka::RobotState& s) {
                      all_finite(c.tau_Nm);
   if (fresh) {
     last_fresh_ns = now;
+    commanded = true;
     return franka::Torques(c.tau_Nm);
   }
   stale.fetch_add(1, std::memory_order_relaxed);
-  if (now - last_fresh_ns > std::uint64_t{cfg.stop_after_ms} * 1000000ull) {
+  // Until the executive's first command the loop waits longer: the executive starts its frames
+  // after the arms (and after the loop's own start-up).
+  const std::uint32_t limit_ms = commanded ? cfg.stop_after_ms : cfg.first_command_timeout_ms;
+  if (now - last_fresh_ns > std::uint64_t{limit_ms} * 1000000ull) {
     finished_stale = true;
     return franka::MotionFinished(franka::Torques(zero));
   }
@@ -196,6 +201,7 @@ void FrankaArm::Impl::run() {
   }
 
   last_fresh_ns = monotonic_ns();
+  commanded = false;
   finished_stale = false;
   last_errors = franka::Errors();
   std::string text;
@@ -206,8 +212,10 @@ void FrankaArm::Impl::run() {
     robot->control([this](const franka::RobotState& s, franka::Duration) { return on_cycle(s); },
                    /*limit_rate=*/true, cfg.cutoff_hz);
     if (finished_stale && !stop_requested.load()) {
-      text = who + ": no torque command for " + std::to_string(cfg.stop_after_ms) +
-             " ms: the motion was finished (recover to restart)";
+      text = who + ": no torque command for " +
+             std::to_string(commanded ? cfg.stop_after_ms : cfg.first_command_timeout_ms) + " ms" +
+             (commanded ? "" : " after the loop started") +
+             ": the motion was finished (recover to restart)";
     }
   } catch (const franka::ControlException& e) {
     text = std::string("ControlException: ") + e.what();

@@ -12,24 +12,24 @@
 namespace harmoni::hal {
 
 struct FrankaHandConfig {
-  std::string address;          // the follower's FCI address (the Hand is behind the same one)
-  double speed_mps = 0.1;       // finger speed for grasp and move
-  double force_N = 40.0;        // grasp force
+  std::string address;            // the follower's FCI address (the Hand is behind the same one)
+  double speed_mps = 0.1;         // finger speed for grasp and move
+  double force_N = 40.0;          // grasp force
   double epsilon_inner_m = 0.01;  // grasp tolerance (libfranka's epsilons)
   double epsilon_outer_m = 0.04;
   std::uint32_t state_period_ms = 20;  // how often the worker reads the Hand's state when idle
 };
 
 struct HandSample {
-  app::GripperState state;      // width, grasped (fresh left false: the world decides)
-  std::uint64_t seq = 0;        // 0: none yet
-  std::uint64_t stamp_ns = 0;   // CLOCK_MONOTONIC when read
+  app::GripperState state;     // width, grasped (fresh left false: the world decides)
+  std::uint64_t seq = 0;       // 0: none yet
+  std::uint64_t stamp_ns = 0;  // CLOCK_MONOTONIC when read
 };
 
 struct HandStatus {
   bool connected = false;
-  bool busy = false;             // a grasp or move call is running
-  std::string last_result;       // "grasp held at 0.041 m", "grasp failed: ...", ...
+  bool busy = false;        // a grasp or move call is running
+  std::string last_result;  // "grasp held at 0.041 m", "grasp failed: ...", ...
   std::uint64_t grasps = 0, moves = 0, failures = 0;
 };
 

@@ -1,5 +1,7 @@
 #include "hal/robot/robot_description.hpp"
 
+#include "hal/common/toml_fields.hpp"
+
 #include <arpa/inet.h>
 #include <toml++/toml.h>
 
@@ -218,6 +220,11 @@ const RobotDescription& builtin_robot() {
 RobotLoad parse_robot(const std::string& text, const std::string& source) {
   RobotLoad out;
   Reader rd(source);
+  // Text toml++ 3.3 cannot be trusted with is refused before it sees it (toml_fields.hpp).
+  if (std::string e = toml_text_check(text); !e.empty()) {
+    out.error = source + ":" + e;
+    return out;
+  }
   toml::table doc;
   try {
     doc = toml::parse(text, source);

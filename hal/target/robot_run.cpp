@@ -196,7 +196,8 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
   // The libfranka stand-in's arms: the MuJoCo bench with the simulated operator on the leader.
   std::string bench_err;
   std::unique_ptr<SimBenchSet> bench =
-      make_sim_bench(sc, robot, SimCondition::kHaptic, opt.seed, bench_err);
+      make_sim_bench(sc, robot, SimCondition::kHaptic, opt.seed, bench_err,
+                     /*own_physics_thread=*/false);
   if (!bench) return fail(1, "the simulated bench: " + bench_err);
   parts.sensors = bench->sensors.get();
   parts.station = bench->station.get();
@@ -284,8 +285,13 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
   for (const std::string& s : world.status_lines()) std::fprintf(out, "%s\n", s.c_str());
   const std::uint32_t faults = ctl->fault_flags();
   char fbuf[200];
-  std::fprintf(out, "mode %s  faults %s\n", modes::mode_name(ctl->mode()),
-               app::format_fault_flags(faults, fbuf, sizeof fbuf));
+  const base::BaseStatus& bs = ctl->base_status();
+  std::fprintf(out,
+               "mode %s  faults %s  base %s (stop reasons 0x%x, latched fault word 0x%04x, "
+               "commands sent %u, standby recoveries %u)\n",
+               modes::mode_name(ctl->mode()), app::format_fault_flags(faults, fbuf, sizeof fbuf),
+               base::base_state_name(bs.state), bs.stop_reasons, bs.latched_fault_word,
+               bs.commands_sent, bs.standby_recoveries);
   if (!r.link_counters.empty()) std::fprintf(out, "%s\n", r.link_counters.c_str());
   int status = 0;
 #if HARMONI_HIL_BENCH

@@ -1,7 +1,8 @@
-// harmoni hunter-emu --can IFACE [--seconds N] [--rt] [--fault-layout a|b]: the Hunter 2.0
-// emulator (hal/sim) on a real or virtual CAN bus, stepped at 1 kHz on absolute deadlines, for
-// bench tests of the firmware or of other tools (candump, the vendor SDK) against a base that
-// speaks the protocol. It prints each change of mode, brake or fault word, and a summary.
+// harmoni hunter-emu --can IFACE [--seconds N] [--rt [--rt-priority P]] [--steps-per-wake N]
+// [--fault-layout a|b]: the Hunter 2.0 emulator (hal/sim) on a real or virtual CAN bus, stepped at
+// 1 kHz on absolute deadlines, for bench tests of the firmware or of other tools (candump, the
+// vendor SDK) against a base that speaks the protocol. It prints each change of mode, brake or
+// fault word, and a summary.
 #include <signal.h>
 
 #include <cinttypes>
@@ -44,16 +45,15 @@ int cmd_hunter_emu(int argc, char** argv) {
   sim::HunterEmulatorConfig cfg;
   CLI::App app{
       "harmoni hunter-emu: the Hunter 2.0 emulator on a CAN interface at 1 kHz.\n"
-      "  harmoni hunter-emu --can IFACE [--seconds N] [--rt] [--fault-layout a|b]\n",
+      "  harmoni hunter-emu --can IFACE [--seconds N] [--rt [--rt-priority P]] [--steps-per-wake "
+      "N] [--fault-layout a|b]\n",
       "harmoni hunter-emu"};
   hal::cli::set_defaults(app);
   app.add_option("--can", iface, "the CAN interface (a real or a virtual bus)")->type_name("IFACE");
   app.add_option_function<std::string>(
          "--seconds",
          [&seconds](const std::string& v) {
-           char* end = nullptr;
-           seconds = std::strtod(v.c_str(), &end);
-           if (end == v.c_str() || *end != '\0' || !(seconds >= 0.0) || seconds > 1e7) {
+           if (!hal::cli::parse_real(v, seconds) || !(seconds >= 0.0) || seconds > 1e7) {
              throw hal::cli::BadValue(
                  "--seconds needs seconds (0 <= s <= 1e7; 0: until "
                  "SIGINT/SIGTERM), got '" +
@@ -63,6 +63,16 @@ int cmd_hunter_emu(int argc, char** argv) {
          "run for N seconds (0 or absent: until SIGINT/SIGTERM)")
       ->type_name("N");
   app.add_flag("--rt", rt, "ask for SCHED_FIFO and locked memory");
+  int rt_priority = 80;
+  app.add_option("--rt-priority", rt_priority, "with --rt: the SCHED_FIFO priority (1..99)")
+      ->check(CLI::Range(1, 99))
+      ->type_name("P");
+  int steps_per_wake = 1;
+  app.add_option("--steps-per-wake", steps_per_wake,
+                 "run N 1 ms steps per wake-up (1..10; default 1): the same frames on the bus, "
+                 "sent in bursts, for a host that cannot wake a thread every millisecond")
+      ->check(CLI::Range(1, 10))
+      ->type_name("N");
   app.add_option_function<std::string>(
          "--fault-layout",
          [&cfg](const std::string& l) {
@@ -94,6 +104,8 @@ int cmd_hunter_emu(int argc, char** argv) {
   }
 
   hal::RtConfig rtc;
+  rtc.priority = rt_priority;
+  rtc.period_ns = static_cast<std::int64_t>(steps_per_wake) * 1'000'000;
   if (rt) {
     const hal::RtSetup s = hal::setup_realtime(rtc);
     for (const auto& w : s.warnings) std::fprintf(stderr, "harmoni hunter-emu: %s\n", w.c_str());
@@ -115,21 +127,25 @@ int cmd_hunter_emu(int argc, char** argv) {
   std::uint32_t last_fault = 0x10000;
   hal::CanBusState last_bus = bus.state();
   core::CanFrame rx[64];
-  const hal::RunStats run = hal::run_periodic(rtc, frames, [&](std::uint64_t) {
-    const std::size_t n = bus.receive(rx, 64);
-    core::FixedVector<core::CanFrame, sim::HunterEmulator::kMaxTxPerStep> tx;
-    emu.step(rx, n, tx);
-    for (const auto& f : tx) bus.send(f);
-    if (emu.control_mode() != last_mode || int(emu.brake_locked()) != last_brake ||
-        emu.fault_word() != last_fault || bus.state() != last_bus) {
-      last_mode = emu.control_mode();
-      last_brake = emu.brake_locked();
-      last_fault = emu.fault_word();
-      last_bus = bus.state();
-      std::printf("hunter-emu: frame %" PRIu64 ": mode %s, brake %s, fault 0x%04x, bus %s\n",
-                  emu.frame(), mode_name(last_mode), last_brake ? "locked" : "released",
-                  static_cast<unsigned>(last_fault), hal::to_string(last_bus));
-      std::fflush(stdout);
+  const std::uint64_t wakes = (frames + static_cast<std::uint64_t>(steps_per_wake) - 1) /
+                              static_cast<std::uint64_t>(steps_per_wake);
+  const hal::RunStats run = hal::run_periodic(rtc, wakes, [&](std::uint64_t) {
+    for (int k = 0; k < steps_per_wake; ++k) {
+      const std::size_t n = bus.receive(rx, 64);
+      core::FixedVector<core::CanFrame, sim::HunterEmulator::kMaxTxPerStep> tx;
+      emu.step(rx, n, tx);
+      for (const auto& f : tx) bus.send(f);
+      if (emu.control_mode() != last_mode || int(emu.brake_locked()) != last_brake ||
+          emu.fault_word() != last_fault || bus.state() != last_bus) {
+        last_mode = emu.control_mode();
+        last_brake = emu.brake_locked();
+        last_fault = emu.fault_word();
+        last_bus = bus.state();
+        std::printf("hunter-emu: frame %" PRIu64 ": mode %s, brake %s, fault 0x%04x, bus %s\n",
+                    emu.frame(), mode_name(last_mode), last_brake ? "locked" : "released",
+                    static_cast<unsigned>(last_fault), hal::to_string(last_bus));
+        std::fflush(stdout);
+      }
     }
     return g_stop == 0;
   });

@@ -21,6 +21,12 @@ std::string read_param_toml(const std::string& path,
     if (e.rfind("cannot open ", 0) == 0) e.replace(0, 11, "cannot read");  // the old wording
     return e;
   }
+  return parse_param_toml(text, path, unknown, out);
+}
+
+std::string parse_param_toml(const std::string& text, const std::string& path,
+                             const std::function<std::string(const std::string&)>& unknown,
+                             std::vector<ParamTomlEntry>& out) {
   hal::TomlFields doc;
   const std::string e = hal::parse_toml_fields(text, path, doc);
   if (!e.empty()) return path + ":" + e;
@@ -38,6 +44,14 @@ std::string read_param_toml(const std::string& path,
       t.value = {core::ParamType::Int, hal::toml_number(v)};
     } else if (v.is_floating_point()) {
       t.value = {core::ParamType::Float, hal::toml_number(v)};
+      if (!std::isfinite(t.value.value)) {
+        const double x = t.value.value;
+        return at + field.key + " = " +
+               (std::isnan(x) ? "nan"
+                : x > 0       ? "inf"
+                              : "-inf") +
+               " is not a finite number";
+      }
     } else {
       return at + field.key + " needs a number, true or false";
     }

@@ -223,6 +223,22 @@ TEST_F(FrankaArmTest, AStaleCommandBecomesZeroTorqueAndThenFinishesTheMotion) {
   EXPECT_DOUBLE_EQ(sent.back()[1], 0.0);  // the stale command became zero before the end
 }
 
+TEST_F(FrankaArmTest, BeforeTheFirstCommandTheLoopWaitsLongerThenGivesUp) {
+  FrankaArmConfig c = test_arm_config("leader", "lra");
+  c.command_timeout_ms = 5;
+  c.stop_after_ms = 20;
+  c.first_command_timeout_ms = 600;
+  FrankaArm arm(c);
+  ASSERT_EQ(arm.start(), "");
+  // Well past stop_after_ms without any command: the executive has not started yet.
+  ASSERT_TRUE(eventually([&] { return arm.status().cycles > 100; }));
+  EXPECT_EQ(arm.status().state, ArmLoopState::kRunning);
+  ASSERT_TRUE(eventually([&] { return arm.status().state == ArmLoopState::kStopped; }));
+  const ArmStatus st = arm.status();
+  EXPECT_NE(st.error.find("no torque command for 600 ms after the loop started"), std::string::npos)
+      << st.error;
+}
+
 TEST_F(FrankaArmTest, EnforcedRealtimeWithoutAnRtKernelStopsTheLoopWithTheReason) {
   std::ifstream rt("/sys/kernel/realtime");
   int flag = 0;

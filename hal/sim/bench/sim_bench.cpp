@@ -48,6 +48,7 @@ class SimBench::ArmSide : public franka_standin::ArmPhysics {
 
   void read(franka::RobotState& s) override {
     std::lock_guard<std::mutex> lock(b_.mu_);
+    if (b_.driven_) b_.advance_locked();
     const app::ArmState a = b_.plant_.arm_state(arm_);
     s.q = a.q_rad;
     s.dq = a.dq_radps;
@@ -252,6 +253,22 @@ void SimBench::run() {
       deadline = now_ns();
     }
     step_locked();
+  }
+}
+
+void SimBench::advance_locked() {
+  const std::int64_t now = now_ns();
+  if (next_step_ns_ == 0) next_step_ns_ = now;
+  int n = 0;
+  while (now >= next_step_ns_ && n < 2) {
+    step_locked();
+    next_step_ns_ += kPeriod_ns;
+    ++n;
+  }
+  if (now - next_step_ns_ > kLate_ns) ++task_now_.late_steps;
+  if (now - next_step_ns_ > kResync_ns) {
+    ++task_now_.resyncs;
+    next_step_ns_ = now;
   }
 }
 

@@ -56,7 +56,7 @@ class SimBench : public franka_standin::Bench {
  public:
   // The physics thread's SCHED_FIFO priority where permitted (else it runs as a normal thread):
   // above the FCI loops' default 80, as the real arms are hardware of their own.
-  static constexpr int kPhysicsPriority = 85;
+  static constexpr int kPhysicsPriority = 70;
 
   SimBench(const Scenario& sc, const RobotDescription& robot, const OperatorConfig& op,
            std::uint64_t seed);
@@ -72,6 +72,11 @@ class SimBench : public franka_standin::Bench {
   void start();
   void stop();
   bool running() const { return thread_.joinable(); }
+  // Instead of start(): no physics thread; the arms' FCI loops advance the physics to the wall
+  // clock each time they read a state (at most two 1 ms steps per read). One thread fewer to
+  // wake every millisecond, for a host that cannot afford it (the one-CPU user-mode-linux guest
+  // of the hardware-in-the-loop tests). The physics stands still while no arm loop runs.
+  void drive_from_arm_loops() { driven_ = true; }
 
   // franka_standin::Bench: the robot description's devices.leader_fci / follower_fci; the Hand
   // answers on the follower's address.
@@ -118,7 +123,8 @@ class SimBench : public franka_standin::Bench {
   };
 
   void run();
-  void step_locked();  // one physics step, mu_ held
+  void step_locked();     // one physics step, mu_ held
+  void advance_locked();  // driven mode: the steps due by now, mu_ held
   void publish_locked();
 
   const Scenario sc_;
@@ -146,6 +152,8 @@ class SimBench : public franka_standin::Bench {
 
   std::atomic<bool> stop_{false};
   std::thread thread_;
+  bool driven_ = false;
+  std::int64_t next_step_ns_ = 0;  // driven mode, mu_ held
 };
 
 }  // namespace harmoni::hal

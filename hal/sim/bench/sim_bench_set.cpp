@@ -74,7 +74,7 @@ void SimOperatorStation::show(const app::CycleOutput& out) {
 
 std::unique_ptr<SimBenchSet> make_sim_bench(const Scenario& sc, const RobotDescription& robot,
                                             SimCondition condition, std::uint64_t seed,
-                                            std::string& error) {
+                                            std::string& error, bool own_physics_thread) {
   error.clear();
   const RobotDescription::Devices& d = robot.devices;
   if (d.leader_fci.empty() || d.follower_fci.empty()) {
@@ -104,7 +104,11 @@ std::unique_ptr<SimBenchSet> make_sim_bench(const Scenario& sc, const RobotDescr
   }
   set->sensors = std::make_unique<SimSensorSource>(set->bench, seed);
   set->station = std::make_unique<SimOperatorStation>(set->bench);
-  set->bench->start();
+  if (own_physics_thread) {
+    set->bench->start();
+  } else {
+    set->bench->drive_from_arm_loops();
+  }
   return set;
 }
 

@@ -58,11 +58,12 @@ struct SimBenchSet {
 
 // Builds the bench for a scenario and a robot (its devices.leader_fci / follower_fci are the
 // addresses the arms answer on, the follower's also the Hand's), loads the scene and starts the
-// physics thread. The operator's condition: haptic or distraction (no-haptic is a parameter of
-// the core, haptic.enabled = false, set through harmoni-fw's parameters; refused here). nullptr
-// and `error` set to a sentence when something was wrong.
+// physics thread (own_physics_thread false: the arms' FCI loops drive it,
+// SimBench::drive_from_arm_loops). The operator's condition: haptic or distraction (no-haptic is a
+// parameter of the core, haptic.enabled = false, set through harmoni-fw's parameters; refused
+// here). nullptr and `error` set to a sentence when something was wrong.
 std::unique_ptr<SimBenchSet> make_sim_bench(const Scenario& sc, const RobotDescription& robot,
                                             SimCondition condition, std::uint64_t seed,
-                                            std::string& error);
+                                            std::string& error, bool own_physics_thread = true);
 
 }  // namespace harmoni::hal

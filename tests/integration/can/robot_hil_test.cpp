@@ -74,7 +74,8 @@ TEST(RobotHil, HarmoniFwRobotCompletesThePaperTaskOnTheBenchAndTheHunterEmulator
   const Hil h;
   if (!h.ready()) GTEST_SKIP() << "harmoni-fw or harmoni not next to the test binary";
   const std::string dir = test::scratch_dir();
-  test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "400"},
+  test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "400", "--rt",
+                   "--rt-priority", "80", "--steps-per-wake", "5"},
                   dir + "/hil_emu.out");
   ASSERT_TRUE(emu.started());
   const std::string log = dir + "/hil.hlog";
@@ -103,7 +104,8 @@ TEST(RobotHil, TheFollowersLoopKilledMidNavigationStopsTheBaseAndRecoversOnComma
   int rc = 0;
   ASSERT_EQ((run(h.cli + " ctl keygen " + key, rc), rc), 0);
   const int port = 47871;
-  test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "120"},
+  test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "120", "--rt",
+                   "--rt-priority", "80", "--steps-per-wake", "5"},
                   dir + "/hil_emu2.out");
   // The reflex 8 s in: the base is driving (it starts within about 2 s).
   test::Child fw({"env", "HARMONI_HIL_FAULTS=follower-reflex@8", h.fw, "--robot", h.robot, "--link",
@@ -163,7 +165,8 @@ TEST(RobotHil, TheHunterGoneStopsTheBaseAndTheRunGoesOn) {
   ASSERT_EQ((run(h.cli + " ctl keygen " + key, rc), rc), 0);
   const int port = 47872;
   auto emu = std::make_unique<test::Child>(
-      std::vector<std::string>{h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "60"},
+      std::vector<std::string>{h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "60",
+                               "--rt"},
       dir + "/hil_emu3.out");
   test::Child fw({h.fw, "--robot", h.robot, "--link", "127.0.0.1:" + std::to_string(port), "--key",
                   key, "--max-time", "16"},
@@ -188,7 +191,8 @@ TEST(RobotHil, TheHunterGoneStopsTheBaseAndTheRunGoesOn) {
 // run's report.
 std::string run_with_flood(const Hil& h, int port, bool flood, const std::string& name) {
   const std::string dir = test::scratch_dir();
-  test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "40"},
+  test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "40", "--rt",
+                   "--rt-priority", "80", "--steps-per-wake", "5"},
                   dir + "/" + name + "_emu.out");
   test::Child fw(
       {h.fw, "--robot", h.robot, "--link", "127.0.0.1:" + std::to_string(port), "--max-time", "10"},
@@ -238,5 +242,25 @@ TEST(RobotHil, AFloodedHostLinkLeavesTheControlOverrunsUnchanged) {
   EXPECT_LE(f, q + 20) << "quiet " << q << ", flooded " << f;
 }
 
+}  // namespace
+}  // namespace harmoni
+
+namespace harmoni {
+namespace {
+// Diagnosis only (run with --gtest_also_run_disabled_tests): ten seconds of the HIL run, its
+// report.
+TEST(RobotHil, DISABLED_TenSecondsReport) {
+  const Hil h;
+  if (!h.ready()) GTEST_SKIP();
+  const std::string dir = test::scratch_dir();
+  test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "30", "--rt",
+                   "--rt-priority", "80", "--steps-per-wake", "5"},
+                  dir + "/d_emu.out");
+  test::Child fw({h.fw, "--robot", h.robot, "--max-time", "10"}, dir + "/d_fw.out");
+  fw.wait_exit(60000);
+  emu.wait_exit(30000);
+  std::printf("%s\n%s", test::read_file(dir + "/d_fw.out").c_str(),
+              test::read_file(dir + "/d_emu.out").c_str());
+}
 }  // namespace
 }  // namespace harmoni
