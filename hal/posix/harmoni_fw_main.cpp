@@ -226,6 +226,16 @@ int main(int argc, char** argv) {
                  "SECONDS, --check FILE or --robot FILE ('harmoni-fw --help' describes them)\n");
     return 2;
   }
+  if (check_opt->count() > 0) {
+    if (app.count("--log") + app.count("--seed") + link->count() + link_public->count() +
+            key->count() + params->count() + linger->count() + scenario_opt->count() +
+            trace_opt->count() + max_time->count() + enforce_rt->count() >
+        0) {
+      std::fprintf(stderr, "harmoni-fw: --check FILE takes no other flag\n");
+      return 2;
+    }
+    return harmoni::hal::check_stdout_at_exit("harmoni-fw", check(check_path));
+  }
   if ((link->count() + link_public->count() + key->count() + params->count() + linger->count()) >
           0 &&
       synth->count() + robot_opt->count() == 0) {
@@ -235,8 +245,9 @@ int main(int argc, char** argv) {
     return 2;
   }
   if (seed->count() > 0 && synth->count() + robot_opt->count() == 0) {
-    std::fprintf(stderr, "harmoni-fw: --seed goes with --synthetic or --robot (a trace brings its "
-                         "own input)\n");
+    std::fprintf(stderr,
+                 "harmoni-fw: --seed goes with --synthetic or --robot (a trace brings its "
+                 "own input)\n");
     return 2;
   }
   if (log->count() > 0 && jitter->count() > 0) {
@@ -260,13 +271,6 @@ int main(int argc, char** argv) {
     std::signal(SIGTERM, on_signal);
     return harmoni::hal::check_stdout_at_exit("harmoni-fw",
                                               harmoni::hal::run_robot(ro, stdout, stderr));
-  }
-  if (check_opt->count() > 0) {
-    if (app.count("--log") + app.count("--seed") > 0) {
-      std::fprintf(stderr, "harmoni-fw: --check FILE takes no other flag\n");
-      return 2;
-    }
-    return harmoni::hal::check_stdout_at_exit("harmoni-fw", check(check_path));
   }
   const int rc = replay_opt->count() > 0 ? replay(trace_path, opt.log_path)
                  : jitter->count() > 0   ? jitter_test(jitter_s)

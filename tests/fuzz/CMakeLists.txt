@@ -124,15 +124,17 @@ set(_core_min firmware/core/params.cpp firmware/core/crc32.cpp firmware/core/pan
 harmoni_host_fuzz_target(fuzz_host_link "-runs=20000 -seed=1 -max_len=1500"
   hal/posix/host_link_protocol.cpp hal/posix/host_link_key.cpp firmware/core/crc32.cpp)
 harmoni_host_fuzz_target(fuzz_trace_reader "-runs=5000 -seed=1 -max_len=4096 -malloc_limit_mb=512"
-  hal/loop/trace_file.cpp hal/common/atomic_file.cpp firmware/app/cycle_codec.cpp ${_core_min})
+  hal/loop/trace_file.cpp hal/common/atomic_file.cpp hal/common/read_file.cpp
+  firmware/app/cycle_codec.cpp ${_core_min})
 harmoni_host_fuzz_target(fuzz_param_file "-runs=5000 -seed=1 -max_len=40000"
-  hal/posix/param_file.cpp ${_core_min})
+  hal/posix/param_file.cpp hal/common/read_file.cpp ${_core_min})
 harmoni_host_fuzz_target(fuzz_param_toml ""
-  host/cli/param_toml.cpp hal/common/toml_fields.cpp ${_core_min})
+  host/cli/param_toml.cpp hal/common/toml_fields.cpp hal/common/read_file.cpp ${_core_min})
 harmoni_host_fuzz_target(fuzz_scenario ""
-  hal/sim/scenario.cpp hal/common/toml_fields.cpp)
+  hal/sim/scenario.cpp hal/common/toml_fields.cpp hal/common/read_file.cpp)
 harmoni_host_fuzz_target(fuzz_map_loader "-runs=5000 -seed=1 -max_len=4096"
-  hal/sim/map_loader.cpp firmware/nav/nav_types.cpp)
+  hal/sim/map_loader.cpp firmware/nav/nav_types.cpp hal/common/read_file.cpp)
 harmoni_host_fuzz_target(fuzz_robot_file ""
   hal/robot/robot_description.cpp hal/robot/robot_fields.cpp hal/common/toml_fields.cpp
+  hal/common/read_file.cpp
   ${_core_min})

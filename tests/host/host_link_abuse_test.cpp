@@ -78,6 +78,7 @@ class LinkAbuse : public ::testing::TestWithParam<TargetKind> {
     dir_ = temp_dir();
     key_ = dir_ + "/abuse.key";
     if (read_text(key_).empty()) write_text(key_, std::string(64, 'd') + "\n");
+    ::chmod(key_.c_str(), 0600);  // as keygen writes it: ctl warns about a key others can read
   }
   std::string dir_;
   std::string key_;

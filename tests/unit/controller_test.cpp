@@ -278,7 +278,8 @@ TEST(Controller, StaleArmStateStopsTheBaseAndRaisesAFault) {
   r.step();
   EXPECT_NE(r.out.telemetry.v_gamma_cmd_radps, 0.0);
   r.in.fra.fresh = false;
-  r.step(21);
+  // Lost in the frame the age passes arm.safety.state_timeout (the notification comes then).
+  r.step(static_cast<int>(r.ctl->params().get_int(core::ParamId::kArmStateTimeout)) + 1);
   EXPECT_NE(r.out.telemetry.fault_flags & kFaultFraStateLost, 0u);
   EXPECT_TRUE(r.notified(Notification::kArmStateLost));
   EXPECT_EQ(r.out.telemetry.v_gamma_cmd_radps, 0.0);

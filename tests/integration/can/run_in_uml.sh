@@ -10,7 +10,7 @@
 #
 # BUILD_DIR defaults to $HARMONI_UML_BUILD_DIR, else <repo>/build/release; the binary is
 # BUILD_DIR/bin/harmoni_can_integration_tests. TEST_ARGS go to it (e.g. --gtest_filter=...).
-# Environment: HARMONI_UML_TIMEOUT (seconds, default 300), HARMONI_UML_KERNEL (default linux),
+# Environment: HARMONI_UML_TIMEOUT (seconds, default 900), HARMONI_UML_KERNEL (default linux),
 # HARMONI_UML_MEM (default 384M).
 set -euo pipefail
 
@@ -28,7 +28,7 @@ while [ $# -gt 0 ]; do
   esac
 done
 build=${build:-${HARMONI_UML_BUILD_DIR:-$root/build/release}}
-timeout_s=${HARMONI_UML_TIMEOUT:-300}
+timeout_s=${HARMONI_UML_TIMEOUT:-900}
 kernel=${HARMONI_UML_KERNEL:-linux}
 mem=${HARMONI_UML_MEM:-384M}
 
@@ -71,6 +71,7 @@ rc=125
   # instead of touching the host's /lib/modules.
   mkdir -p /dev/shm/modroot/lib/modules
   ln -s $moddir /dev/shm/modroot/lib/modules/\$(uname -r)
+  ip link set up lo &&
   modprobe -d /dev/shm/modroot can_raw &&
   modprobe -d /dev/shm/modroot vcan echo=1 &&
   modprobe -d /dev/shm/modroot sch_plug &&
