@@ -1,7 +1,5 @@
 #include "hal/robot/robot_description.hpp"
 
-#include "hal/common/toml_fields.hpp"
-
 #include <arpa/inet.h>
 #include <toml++/toml.h>
 
@@ -13,6 +11,7 @@
 #include <sstream>
 
 #include "hal/common/read_file.hpp"
+#include "hal/common/toml_fields.hpp"
 #include "hal/robot/robot_fields.hpp"
 
 namespace harmoni::hal {
