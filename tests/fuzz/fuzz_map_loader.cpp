@@ -13,7 +13,9 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace harmoni;
   static auto* grid = new nav::OccupancyGrid();
-  const auto* nul = static_cast<const std::uint8_t*>(std::memchr(data, 0, size));
+  // memchr with a null pointer is undefined even for size 0 (an empty input may arrive so).
+  const auto* nul =
+      size == 0 ? nullptr : static_cast<const std::uint8_t*>(std::memchr(data, 0, size));
   const std::size_t yaml_len = nul ? static_cast<std::size_t>(nul - data) : size;
   const std::string yaml(reinterpret_cast<const char*>(data), yaml_len);
   const std::string pgm =

@@ -25,6 +25,15 @@
 namespace harmoni::e2e {
 namespace {
 
+// The address-space cap that proves nothing huge is allocated; ASan reserves terabytes of shadow
+// memory at start and cannot run under it, so the sanitised build runs without the cap (the
+// refusal's message is still checked).
+#if defined(HARMONI_SANITIZED)
+constexpr const char* kMemLimit = "";
+#else
+constexpr const char* kMemLimit = "ulimit -v 1000000; ";
+#endif
+
 const std::string kTrace = std::string(HARMONI_SOURCE_DIR) + "/tests/data/synthetic_seed1.trace";
 
 void write_bytes(const std::string& path, const std::vector<std::uint8_t>& b) {
@@ -270,7 +279,7 @@ TEST(DeclaredSizes, ATraceClaimingFourBillionFramesIsRefusedBeforeAllocating) {
   // Under a 1 GB address-space limit: allocating for the claim would die, not answer.
   for (const std::string& bin : std::vector<std::string>{
            std::string(HARMONI_CLI_BIN) + " replay", std::string(HARMONI_FW_BIN) + " --replay"}) {
-    const auto r = run_shell("ulimit -v 1000000; timeout 30 " + bin + " " + t + " 2>&1");
+    const auto r = run_shell(std::string(kMemLimit) + "timeout 30 " + bin + " " + t + " 2>&1");
     EXPECT_EQ(r.rc, 2) << bin << ": " << r.out;
     EXPECT_NE(r.out.find("claims 4294967295 frames but the file holds at most"), std::string::npos)
         << r.out;
@@ -306,8 +315,8 @@ TEST(DeclaredSizes, ALogMapOfAMillionByAMillionCellsIsReportedNotAllocated) {
   const std::string html = temp_dir() + "/huge_map.html";
   for (const std::string& cmd :
        std::vector<std::string>{"log info " + log, "log report " + log + " -o " + html}) {
-    const auto r = run_shell("ulimit -v 1000000; timeout 30 " + std::string(HARMONI_CLI_BIN) + " " +
-                             cmd + " 2>&1");
+    const auto r = run_shell(std::string(kMemLimit) + "timeout 30 " + std::string(HARMONI_CLI_BIN) +
+                             " " + cmd + " 2>&1");
     EXPECT_EQ(r.rc, 0) << cmd << ": " << r.out;
     if (cmd.rfind("log info", 0) == 0) {
       EXPECT_NE(r.out.find("claims 1000000 x 1000000 cells, more than the 2000 x 2000"),
