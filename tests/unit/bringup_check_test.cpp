@@ -177,6 +177,9 @@ TEST(BringupCheck, MemlockUnlimitedOrLargeEnoughOrCapIpcLock) {
 }
 
 TEST(BringupCheck, ProbeReadsCapabilitiesFromProcAndTriesFifoOnAThread) {
+#ifdef HARMONI_UNDER_QEMU_USER
+  GTEST_SKIP() << "threads, netlink and CAN sockets hang or are untranslated under qemu-user";
+#endif
   FakeRoot root;
   root.write("/proc/self/status", "Name:\tx\nCapEff:\t0000000000804000\n");
   RtPermissions p = probe_rt_permissions(root.path(), 1);
@@ -192,6 +195,9 @@ TEST(BringupCheck, ProbeReadsCapabilitiesFromProcAndTriesFifoOnAThread) {
 }
 
 TEST(BringupCheck, FciReachableOnlyWhereSomethingListens) {
+#ifdef HARMONI_UNDER_QEMU_USER
+  GTEST_SKIP() << "threads, netlink and CAN sockets hang or are untranslated under qemu-user";
+#endif
   Listener listener;
   ASSERT_NE(listener.port, 0);
   CheckLine l = check_fci("leader", "127.0.0.1", listener.port, 1000);
@@ -216,6 +222,9 @@ TEST(BringupCheck, DevicesMustOpen) {
 }
 
 TEST(BringupCheck, CanInterfaceOverRtnetlink) {
+#ifdef HARMONI_UNDER_QEMU_USER
+  GTEST_SKIP() << "threads, netlink and CAN sockets hang or are untranslated under qemu-user";
+#endif
   CanLinkInfo lo = query_can_link("lo");
   EXPECT_EQ(lo.error, "");
   EXPECT_TRUE(lo.exists);
