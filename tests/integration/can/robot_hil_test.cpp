@@ -131,7 +131,9 @@ TEST(RobotHil, TheFollowersLoopKilledMidNavigationStopsTheBaseAndRecoversOnComma
   ASSERT_TRUE(poll_for(
       [&] {
         status = ctl(h, port, key, "status", rc);
-        return status.find("follower: stopped") != std::string::npos;
+        // The device line changes at once; the core declares the state lost 15 frames later.
+        return status.find("follower: stopped") != std::string::npos &&
+               status.find("FRA state lost") != std::string::npos;
       },
       40))
       << status;
