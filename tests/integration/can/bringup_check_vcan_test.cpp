@@ -18,26 +18,6 @@ namespace {
 
 using hal::CheckLevel;
 
-std::string sibling_bin(const char* name) {
-  char self[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
-  if (n <= 0) return "";
-  std::string p(self, static_cast<std::size_t>(n));
-  p = p.substr(0, p.rfind('/') + 1) + name;
-  return access(p.c_str(), X_OK) == 0 ? p : "";
-}
-
-// The shipped robot file with the CAN interface under test; returns its path.
-std::string robot_on_vcan() {
-  std::string text =
-      test::read_file(std::string(HARMONI_SOURCE_DIR) + "/hal/robot/hunter-panda.toml");
-  const std::string from = "can = \"can0\"";
-  text.replace(text.find(from), from.size(), "can = \"" + test::can_iface() + "\"");
-  const std::string path = test::scratch_dir() + "/robot_vcan.toml";
-  std::ofstream(path) << text;
-  return path;
-}
-
 // `harmoni-fw --check FILE`: exit status and output.
 int run_check(const std::string& fw, const std::string& robot, std::string& out) {
   FILE* p = popen((fw + " --check " + robot + " 2>&1").c_str(), "r");
@@ -64,8 +44,8 @@ TEST(BringupCheckOverVcan, VcanIsUpWithoutABitRate) {
 }
 
 TEST(BringupCheckOverVcan, TheHunterAnswersWhileTheEmulatorRuns) {
-  const std::string cli = sibling_bin("harmoni");
-  const std::string fw = sibling_bin("harmoni-fw");
+  const std::string cli = test::sibling_bin("harmoni");
+  const std::string fw = test::sibling_bin("harmoni-fw");
   if (cli.empty() || fw.empty()) GTEST_SKIP() << "no harmoni / harmoni-fw next to the test binary";
   const std::string out = test::scratch_dir() + "/bringup_emu.out";
   test::Child emu({cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "20"}, out);
@@ -78,7 +58,7 @@ TEST(BringupCheckOverVcan, TheHunterAnswersWhileTheEmulatorRuns) {
   EXPECT_EQ(l.level, CheckLevel::kOk) << l.found << "\n" << test::read_file(out);
   EXPECT_NE(l.found.find("the base answers on " + test::can_iface()), std::string::npos) << l.found;
   std::string report;
-  const int rc = run_check(fw, robot_on_vcan(), report);
+  const int rc = run_check(fw, test::robot_on_test_can("robot_vcan.toml"), report);
   std::printf("%s", report.c_str());
   EXPECT_NE(report.find("warn  CAN interface: " + test::can_iface() + " is up but virtual"),
             std::string::npos)
@@ -93,10 +73,10 @@ TEST(BringupCheckOverVcan, WithoutTheEmulatorTheHunterLineFails) {
   EXPECT_NE(l.found.find("no frame from the base on " + test::can_iface() + " within 100 ms"),
             std::string::npos)
       << l.found;
-  const std::string fw = sibling_bin("harmoni-fw");
+  const std::string fw = test::sibling_bin("harmoni-fw");
   if (fw.empty()) GTEST_SKIP() << "no harmoni-fw next to the test binary";
   std::string report;
-  EXPECT_EQ(run_check(fw, robot_on_vcan(), report), 1) << report;
+  EXPECT_EQ(run_check(fw, test::robot_on_test_can("robot_vcan.toml"), report), 1) << report;
   EXPECT_NE(report.find("FAIL  Hunter: no frame from the base"), std::string::npos) << report;
 }
 

@@ -2,6 +2,7 @@
 // Helpers for the SocketCAN integration tests, which run inside the UML guest as root with
 // vcan0 up (see run_in_uml.sh): shell commands, a background candump, bounded waits.
 #include <fcntl.h>
+#include <limits.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -94,6 +95,29 @@ inline std::string read_file(const std::string& path) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+// The path of the executable `name` in this test binary's own folder ("" if there is none).
+inline std::string sibling_bin(const char* name) {
+  char self[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
+  if (n <= 0) return "";
+  std::string p(self, static_cast<std::size_t>(n));
+  p = p.substr(0, p.rfind('/') + 1) + name;
+  return access(p.c_str(), X_OK) == 0 ? p : "";
+}
+
+// The shipped robot file with the Hunter on the test's CAN interface, written to the scratch
+// folder as `file_name`; returns its path ("" if the shipped file has no `can = "can0"`).
+inline std::string robot_on_test_can(const std::string& file_name) {
+  std::string text = read_file(std::string(HARMONI_SOURCE_DIR) + "/hal/robot/hunter-panda.toml");
+  const std::string from = "can = \"can0\"";
+  const auto at = text.find(from);
+  if (at == std::string::npos) return "";
+  text.replace(at, from.size(), "can = \"" + can_iface() + "\"");
+  const std::string path = scratch_dir() + "/" + file_name;
+  std::ofstream(path) << text;
+  return path;
 }
 
 // A child process with stdout to a file (candump), killed on destruction.

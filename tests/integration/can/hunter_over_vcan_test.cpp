@@ -248,19 +248,8 @@ TEST_F(HunterOverVcan, SupervisorRecoversTheBaseFromHostCommunicationLossStandby
   EXPECT_NEAR(emu.speed_mps(), 0.1, 1e-3);
 }
 
-// The CLI emulator as a separate process on the same bus (what a bench test with a real or
-// virtual bus does). Needs the host build's `harmoni` next to this binary.
-std::string harmoni_cli() {
-  char self[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
-  if (n <= 0) return "";
-  std::string p(self, static_cast<std::size_t>(n));
-  p = p.substr(0, p.rfind('/') + 1) + "harmoni";
-  return access(p.c_str(), X_OK) == 0 ? p : "";
-}
-
 TEST_F(HunterOverVcan, SupervisorDrivesTheHunterEmuCliProcess) {
-  const std::string cli = harmoni_cli();
+  const std::string cli = test::sibling_bin("harmoni");
   if (cli.empty()) GTEST_SKIP() << "no harmoni CLI next to the test binary";
   Side host(ids_of(base::Direction::kBaseToHost));
   ASSERT_EQ(host.bus.open(), CanOpenError::kNone);

@@ -24,32 +24,10 @@
 namespace harmoni {
 namespace {
 
-std::string sibling(const char* name) {
-  char self[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
-  if (n <= 0) return "";
-  std::string p(self, static_cast<std::size_t>(n));
-  p = p.substr(0, p.rfind('/') + 1) + name;
-  return access(p.c_str(), X_OK) == 0 ? p : "";
-}
-
-// The shipped robot file with the Hunter on the test's CAN interface.
-std::string robot_file() {
-  std::string text =
-      test::read_file(std::string(HARMONI_SOURCE_DIR) + "/hal/robot/hunter-panda.toml");
-  const std::string from = "can = \"can0\"";
-  const auto at = text.find(from);
-  if (at == std::string::npos) return "";
-  text.replace(at, from.size(), "can = \"" + test::can_iface() + "\"");
-  const std::string path = test::scratch_dir() + "/hil-robot.toml";
-  std::ofstream(path) << text;
-  return path;
-}
-
 struct Hil {
-  std::string fw = sibling("harmoni-fw");
-  std::string cli = sibling("harmoni");
-  std::string robot = robot_file();
+  std::string fw = test::sibling_bin("harmoni-fw");
+  std::string cli = test::sibling_bin("harmoni");
+  std::string robot = test::robot_on_test_can("hil-robot.toml");
   bool ready() const { return !fw.empty() && !cli.empty() && !robot.empty(); }
 };
 

@@ -11,17 +11,8 @@
 namespace harmoni {
 namespace {
 
-std::string sibling(const char* name) {
-  char self[PATH_MAX];
-  const ssize_t n = readlink("/proc/self/exe", self, sizeof(self) - 1);
-  if (n <= 0) return "";
-  std::string p(self, static_cast<std::size_t>(n));
-  p = p.substr(0, p.rfind('/') + 1) + name;
-  return access(p.c_str(), X_OK) == 0 ? p : "";
-}
-
 TEST(SimOverVcan, SimCompletesTheTaskAgainstTheHunterEmuProcess) {
-  const std::string cli = sibling("harmoni");
+  const std::string cli = test::sibling_bin("harmoni");
   if (cli.empty()) GTEST_SKIP() << "no harmoni CLI next to the test binary";
   const std::string emu_out = test::scratch_dir() + "/sim_emu.out";
   const std::string sim_out = test::scratch_dir() + "/sim.out";
