@@ -15,18 +15,12 @@
 #include <mutex>
 #include <thread>
 
+#include "hal/common/monotonic_clock.hpp"
 #include "hal/franka/mailbox.hpp"
 
 namespace harmoni::hal {
 
 namespace {
-
-std::uint64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1000000000ull +
-         static_cast<std::uint64_t>(ts.tv_nsec);
-}
 
 struct ResultText {
   std::array<char, 192> text{};

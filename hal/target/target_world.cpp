@@ -1,19 +1,10 @@
 #include "hal/target/target_world.hpp"
 
-#include <time.h>
-
 #include <cinttypes>
 #include <cmath>
 #include <cstdio>
 
 namespace harmoni::hal {
-
-std::uint64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull +
-         static_cast<std::uint64_t>(ts.tv_nsec);
-}
 
 namespace {
 constexpr std::uint64_t kFirstStateTimeoutNs = 3'000'000'000ull;

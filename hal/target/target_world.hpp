@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "hal/common/monotonic_clock.hpp"
 #include "hal/franka/franka_arm.hpp"
 #include "hal/franka/franka_hand.hpp"
 #include "hal/loop/world.hpp"
@@ -83,8 +84,5 @@ class TargetWorld : public World, public Devices {
   std::uint64_t hand_seq_ = 0;
   TargetTiming timing_;
 };
-
-// Nanoseconds on CLOCK_MONOTONIC (the clock the FCI loops stamp their states with).
-std::uint64_t monotonic_ns();
 
 }  // namespace harmoni::hal
