@@ -20,6 +20,12 @@ class Mailbox {
   static_assert(std::is_trivially_copyable<T>::value, "Mailbox holds plain data");
 
  public:
+  Mailbox() = default;
+  // Starts out holding `initial`: read() gives it until the first write.
+  explicit Mailbox(const T& initial) : has_value_(true) {
+    for (Slot& slot : slots_) slot = initial;
+  }
+
   // Writer side: publish v as the newest value.
   void write(const T& v) {
     slots_[back_] = v;

@@ -28,6 +28,19 @@ TEST(Mailbox, EmptyUntilTheFirstWrite) {
   EXPECT_EQ(s.value, 7u);
 }
 
+TEST(Mailbox, StartedWithAValueGivesItUntilTheFirstWrite) {
+  Mailbox<Stamped> box(Stamped{5, 500});
+  Stamped s;
+  ASSERT_TRUE(box.read(s));
+  EXPECT_EQ(s.value, 5u);
+  ASSERT_TRUE(box.read(s));  // still the initial one: nothing new was written
+  EXPECT_EQ(s.stamp_ns, 500u);
+  box.write({6, 600});
+  box.write({7, 700});
+  ASSERT_TRUE(box.read(s));
+  EXPECT_EQ(s.value, 7u);
+}
+
 TEST(Mailbox, ReadsTheNewestValueWithItsStampSoItsAgeGrowsUntilTheNextWrite) {
   Mailbox<Stamped> box;
   box.write({1, 1000});

@@ -38,8 +38,7 @@ endif()
 
 # The MuJoCo bench behind the libfranka stand-in, its sensors and station (issue 13).
 if(TARGET harmoni_sim_bench)
-  add_executable(harmoni_sim_bench_tests sim_bench_test.cpp sim_bench_adapter_test.cpp
-    triple_buffer_test.cpp)
+  add_executable(harmoni_sim_bench_tests sim_bench_test.cpp sim_bench_adapter_test.cpp)
   target_link_libraries(harmoni_sim_bench_tests PRIVATE harmoni_test_support harmoni_sim_bench
     harmoni_franka)
   gtest_discover_tests(harmoni_sim_bench_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60

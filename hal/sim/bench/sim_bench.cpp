@@ -228,7 +228,7 @@ franka_standin::HandPhysics* SimBench::hand(const std::string& address) {
 }
 
 void SimBench::place_base(const sim::Pose2D& pose, double v_mps) {
-  base_in_.publish(BaseIn{pose, v_mps});
+  base_in_.write(BaseIn{pose, v_mps});
 }
 
 void SimBench::run() {
@@ -273,7 +273,8 @@ void SimBench::advance_locked() {
 }
 
 void SimBench::step_locked() {
-  const BaseIn base = base_in_.newest();
+  BaseIn base{};
+  base_in_.read(base);
   plant_.set_base_pose(base.pose.x_m, base.pose.y_m, base.pose.yaw_rad);
   const std::uint8_t mode = mode_.load(std::memory_order_relaxed);
   // The person holds the handle once the leader's loop runs.
@@ -306,8 +307,12 @@ void SimBench::step_locked() {
 }
 
 void SimBench::publish_locked() {
-  task_.publish(task_now_);
-  camera_.publish(plant_.fra_camera_pose());
+  task_.write(task_now_);
+  const sim::FramePose cam = plant_.fra_camera_pose();
+  PlainPose plain;
+  Eigen::Map<Eigen::Matrix3d>(plain.R.data()) = cam.R;
+  Eigen::Map<Eigen::Vector3d>(plain.p.data()) = cam.p;
+  camera_.write(plain);
 }
 
 }  // namespace harmoni::hal

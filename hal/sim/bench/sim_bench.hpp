@@ -22,8 +22,8 @@
 #include <thread>
 
 #include "franka_standin/bench.h"
+#include "hal/franka/mailbox.hpp"
 #include "hal/robot/robot_description.hpp"
-#include "hal/sim/bench/triple_buffer.hpp"
 #include "hal/sim/hunter_emulator.hpp"
 #include "hal/sim/mujoco/arm_plant.hpp"
 #include "hal/sim/operator_model.hpp"
@@ -91,12 +91,22 @@ class SimBench : public franka_standin::Bench {
   // The operator's key presses (app key bits) since the last call.
   std::uint8_t take_keys() { return keys_.exchange(0, std::memory_order_acq_rel); }
   // The eye-in-hand camera's newest world pose.
-  sim::FramePose camera_pose() { return camera_.newest(); }
+  sim::FramePose camera_pose() {
+    PlainPose c{};
+    sim::FramePose p;
+    if (camera_.read(c)) {
+      p.R = Eigen::Map<const Eigen::Matrix3d>(c.R.data());
+      p.p = Eigen::Map<const Eigen::Vector3d>(c.p.data());
+    }
+    return p;
+  }
   // The task's newest state. Any thread: readers queue only behind each other, never behind the
   // physics thread.
   BenchTask task() {
     std::lock_guard<std::mutex> lock(task_read_mu_);
-    return task_.newest();
+    BenchTask t{};
+    task_.read(t);
+    return t;
   }
 
   const Scenario& scenario() const { return sc_; }
@@ -117,6 +127,11 @@ class SimBench : public franka_standin::Bench {
  private:
   class ArmSide;
   class HandSide;
+  // A FramePose as plain numbers (Eigen's types are not trivially copyable; a Mailbox's are).
+  struct PlainPose {
+    std::array<double, 9> R{};  // column-major, as Eigen stores it
+    std::array<double, 3> p{};
+  };
   struct BaseIn {
     sim::Pose2D pose{};
     double v_mps = 0.0;
@@ -142,11 +157,11 @@ class SimBench : public franka_standin::Bench {
   std::uint64_t gripper_cmd_seq_ = 0;  // bumped by every Hand command (a newer one preempts)
   bool base_touching_ = false;
 
-  TripleBuffer<BaseIn> base_in_;         // executive -> physics
-  TripleBuffer<sim::FramePose> camera_;  // physics -> sensor source
-  TripleBuffer<BenchTask> task_;         // physics -> task()
-  std::mutex task_read_mu_;              // task()'s readers among themselves
-  BenchTask task_now_;                   // the physics thread's copy
+  Mailbox<BaseIn> base_in_;    // executive -> physics
+  Mailbox<PlainPose> camera_;  // physics -> sensor source
+  Mailbox<BenchTask> task_;    // physics -> task()
+  std::mutex task_read_mu_;    // task()'s readers among themselves
+  BenchTask task_now_;         // the physics thread's copy
   std::atomic<std::uint8_t> mode_{0};
   std::atomic<std::uint8_t> keys_{0};
 
