@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -142,18 +143,20 @@ class Child {
   Child(const Child&) = delete;
   Child& operator=(const Child&) = delete;
   bool started() const { return pid_ > 0; }
-  // Exit status if it exited within `ms`, else -1.
+  // Exit status if it exited within `ms` of wall time, else -1. Wall time, not a count of 1 ms
+  // sleeps: in a starved guest each sleep takes far longer than asked.
   int wait_exit(int ms) {
     if (pid_ <= 0) return -1;
+    const auto end = std::chrono::steady_clock::now() + std::chrono::milliseconds(ms);
     int status = 0;
-    for (int i = 0; i <= ms; ++i) {
+    for (;;) {
       if (waitpid(pid_, &status, WNOHANG) == pid_) {
         pid_ = -1;
         return WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       }
+      if (std::chrono::steady_clock::now() >= end) return -1;
       sleep_ms(1);
     }
-    return -1;
   }
   void stop() {
     if (pid_ <= 0) return;

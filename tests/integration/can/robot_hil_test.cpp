@@ -71,9 +71,12 @@ TEST(RobotHil, HarmoniFwRobotCompletesThePaperTaskOnTheBenchAndTheHunterEmulator
                   dir + "/hil_emu.out");
   ASSERT_TRUE(emu.started());
   const std::string log = dir + "/hil.hlog";
-  test::Child fw({h.fw, "--robot", h.robot, "--log", log}, dir + "/hil_fw.out");
+  // The run ends by itself when the task is done; --max-time bounds it (in frames) if it is not.
+  test::Child fw({h.fw, "--robot", h.robot, "--log", log, "--max-time", "300"},
+                 dir + "/hil_fw.out");
   ASSERT_TRUE(fw.started());
   const int rc = fw.wait_exit(380000);
+  if (rc < 0) ADD_FAILURE() << "harmoni-fw --robot did not exit within 380 s of wall time";
   const std::string report = test::read_file(dir + "/hil_fw.out");
   std::printf("%s", report.c_str());
   EXPECT_EQ(rc, 0) << report << "\n" << test::read_file(dir + "/hil_emu.out");
