@@ -48,6 +48,15 @@ class StillOrMovingWorld : public World {
     for (auto& v : in.lra.dq_radps) v = dq;
     for (auto& v : in.fra.dq_radps) v = dq;
     in.lra.fresh = in.fra.fresh = true;
+    const int v_mmps = base_v_mmps.load();
+    if (v_mmps != 0) {  // the Hunter's 0x221 motion state: speed big-endian in mm/s, steering 0
+      core::CanFrame f;
+      f.id = 0x221;
+      f.dlc = 8;
+      f.data[0] = static_cast<std::uint8_t>((v_mmps >> 8) & 0xFF);
+      f.data[1] = static_cast<std::uint8_t>(v_mmps & 0xFF);
+      in.can_rx.push_back(f);
+    }
     return true;
   }
   void write(std::uint64_t frame, const app::CycleInput& in, const app::CycleOutput& out,
@@ -62,6 +71,7 @@ class StillOrMovingWorld : public World {
   Devices* devices() override { return devices_; }
 
   std::atomic<double> dq_radps{0.0};
+  std::atomic<int> base_v_mmps{0};
   std::mutex mu;
   std::vector<std::pair<std::uint64_t, std::uint8_t>> keys;
 
@@ -146,6 +156,26 @@ TEST(FrameLoopLink, StatusCarriesTheDevicesLinesAndRecoverWaitsUntilEverythingIs
   LinkedLoop::settle();
   EXPECT_EQ(loop.client.recover(msg), "");
   EXPECT_EQ(msg, "recovered");
+  EXPECT_EQ(dev.recovers.load(), 1);
+}
+
+TEST(FrameLoopLink, RecoverIsRefusedWhileTheBaseMovesEvenWithTheArmsStill) {
+#if defined(HARMONI_UNDER_QEMU_USER)
+  GTEST_SKIP() << "qemu-user 7.2 hangs when an aarch64 guest creates a thread";
+#endif
+  FakeDevices dev;
+  StillOrMovingWorld w(&dev);
+  w.base_v_mmps = 300;  // the Hunter reports 0.3 m/s; the arms are still
+  LinkedLoop loop(w);
+  LinkedLoop::settle();
+  std::string msg;
+  const std::string refused = loop.client.recover(msg);
+  EXPECT_NE(refused.find("recover refused: the base is moving (0.300 m/s"), std::string::npos)
+      << refused;
+  EXPECT_EQ(dev.recovers.load(), 0);
+  w.base_v_mmps = -1;  // 1 mm/s backwards: below the 0.01 m/s still threshold
+  LinkedLoop::settle();
+  EXPECT_EQ(loop.client.recover(msg), "");
   EXPECT_EQ(dev.recovers.load(), 1);
 }
 
