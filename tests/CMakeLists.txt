@@ -32,6 +32,7 @@ add_executable(harmoni_unit_tests
   unit/frame_loop_test.cpp
   unit/frame_loop_link_test.cpp
   unit/robot_description_test.cpp
+  unit/toml_fields_test.cpp
 )
 target_link_libraries(harmoni_unit_tests PRIVATE harmoni_test_support)
 gtest_discover_tests(harmoni_unit_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)

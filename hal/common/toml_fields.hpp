@@ -25,11 +25,15 @@ struct TomlFields {
 // NaN for any other node.
 double toml_number(const toml::node& n);
 
-// What toml++ 3.3 (Debian 12's) must not be given: it reaches TOML_UNREACHABLE, undefined
-// behaviour in a release build, for a character that is not ASCII where it looks for
-// whitespace (marzer/tomlplusplus#190; found by tests/fuzz). TOML allows such characters only in
-// strings and comments, so one anywhere else is refused here first, and so is one right after a
-// line-ending backslash in a """ string. Returns "" or "LINE: what is wrong".
+// What toml++ 3.3 (Debian 12's) must not be given: text on which its parser reaches
+// TOML_UNREACHABLE or breaks a TOML_ASSERT_ASSUME, undefined behaviour in a release build
+// (marzer/tomlplusplus#190; found by tests/fuzz). The text is walked the way toml++ walks it
+// (strings, comments, keys, values, arrays, inline tables) and refused where it would break one
+// of those assumptions: a control character; a non-ASCII byte outside a string or comment (TOML
+// allows none there), or after a backslash in a string; a value position holding a terminator
+// (a ',', ']', '}', '#' or line end after '=', a '}' or ',' where an array needs a value, a
+// ',' where an inline table needs a key); a table header without a name; a date followed by a
+// space and one digit. Valid TOML always passes. Returns "" or "LINE: what is wrong".
 std::string toml_text_check(const std::string& text);
 
 // Parses `text` (`source` names it in toml++'s own messages); returns "" on success, else

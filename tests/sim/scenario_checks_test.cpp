@@ -126,10 +126,9 @@ TEST(ScenarioChecks, AUtf8ByteOrderMarkIsRead) {
 
 TEST(ScenarioChecks, NonAsciiOutsideStringsIsRefusedBeforeToml) {
   // toml++ 3.3 reaches TOML_UNREACHABLE on these (found by tests/fuzz/fuzz_scenario).
-  EXPECT_EQ(parse_error("\xCB\xB1"),
-            "line 1: a character that is not ASCII outside a string or a comment");
+  EXPECT_EQ(parse_error("\xCB\xB1"), "line 1: a non-ASCII byte outside a string or comment");
   EXPECT_EQ(parse_error("name = \"x\"\n\xC2\xA7 = 1\n"),
-            "line 2: a character that is not ASCII outside a string or a comment");
+            "line 2: a non-ASCII byte outside a string or comment");
   EXPECT_EQ(parse_error("name = \"x\"\nnote = \"\"\"\\\n\xC2\xA7\"\"\"\n")
                 .rfind("line 3: a line-ending", 0),
             0u);
