@@ -59,7 +59,8 @@ constexpr const char* kEscapedNonAscii =
 // - a value position that starts with a terminator: parse_array hands parse_value a '}', and
 //   parse_value TOML_ASSERT_ASSUMEs it holds none; ',' and missing values are refused with it;
 // - "1979-05-27 0" before a terminator: parse_value scans on after the space and the digit and
-//   TOML_ASSERT_ASSUMEs no terminator follows.
+//   TOML_ASSERT_ASSUMEs no terminator follows; "1979-05-27T" before a non-digit: parse_time
+//   TOML_ASSERT_ASSUMEs a digit.
 // toml++ stops at its first error; where the walk reaches one toml++ reports itself (the rest of a
 // top-level line), it reads on from the next line.
 class TextLexer {
@@ -298,6 +299,18 @@ std::string TextLexer::value() {
 // A number, boolean, date or time (or what toml++ refuses as none): to the next terminator.
 std::string TextLexer::bare_value() {
   const bool digit_first = std::isdigit(cur()) != 0;
+  // "1979-05-27T07:32:00": toml++ parses a date, its 'T', and then a time, assuming
+  // (TOML_ASSERT_ASSUME in parse_time) that a digit follows the 'T'.
+  const auto digits = [this](std::size_t k, std::size_t count) {
+    for (std::size_t d = 0; d < count; ++d) {
+      if (!std::isdigit(at(i_ + k + d))) return false;
+    }
+    return true;
+  };
+  if (digits(0, 4) && at(i_ + 4) == '-' && digits(5, 2) && at(i_ + 7) == '-' && digits(8, 2) &&
+      (at(i_ + 10) == 'T' || at(i_ + 10) == 't') && !std::isdigit(at(i_ + 11))) {
+    return fail("a date-time needs a time right after its 'T' (1979-05-27T07:32:00)");
+  }
   bool spaced = false;
   for (;; ++i_) {
     const unsigned char c = cur();

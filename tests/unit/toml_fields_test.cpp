@@ -122,7 +122,7 @@ TEST(TomlTextCheck, AValuePositionHoldingATerminatorIsRefused) {
   EXPECT_EQ(parse("a = []\nb = [\n]\nc = [1, 2,]\nd = [ # c\n 1, # c\n\n 2 ]\nt = {}\n"), "");
 }
 
-TEST(TomlTextCheck, ADateFollowedByASpaceAndOneDigitIsRefused) {
+TEST(TomlTextCheck, ADateFollowedByASpaceAndOneDigitOrByTAndNoDigitIsRefused) {
   // toml++ reads on after "1979-05-27 0" for a date-time, assuming no terminator follows.
   const std::string why =
       "1: a value is followed by a space and a single digit (values are separated by ','; a "
@@ -131,6 +131,11 @@ TEST(TomlTextCheck, ADateFollowedByASpaceAndOneDigitIsRefused) {
   EXPECT_EQ(toml_text_check("a = [1979-05-27 0]\n"), why);
   EXPECT_EQ(toml_text_check("a = 1_979-05-27 0,\n"), why);
   EXPECT_EQ(toml_text_check("a = 1979-05-27 0"), why);
+  // Found by fuzz_param_toml: after a date's 'T' toml++ assumes the time's digit.
+  EXPECT_EQ(toml_text_check("a = 1979-04-27T(7:6:400Z\n"),
+            "1: a date-time needs a time right after its 'T' (1979-05-27T07:32:00)");
+  EXPECT_EQ(toml_text_check("a = [1979-05-27t:32:00]\n"),
+            "1: a date-time needs a time right after its 'T' (1979-05-27T07:32:00)");
   TomlFields f;
   ASSERT_EQ(parse_toml_fields("a = 1979-05-27 07:32:00\nb = [1979-05-27 07:32:00Z, 1979-05-27]\n",
                               "t.toml", f),
