@@ -44,6 +44,11 @@ std::vector<TomlField> in_file_order(std::vector<Positioned> v) {
 }
 
 constexpr const char* kNonAscii = "a non-ASCII byte outside a string or comment";
+// toml++ builds, walks and frees the tables a dotted key and nested values make recursively: a
+// few hundred thousand parts overflow the stack, so they are limited far below that.
+constexpr int kMaxKeyParts = 32;
+constexpr std::size_t kMaxNesting = 32;     // arrays and inline tables, one in another
+constexpr std::size_t kMaxBareValue = 100;  // characters; toml++ 3.3 scans at most 127
 constexpr const char* kEscapedNonAscii =
     "a backslash before a non-ASCII character (TOML has no such escape)";
 
@@ -60,7 +65,7 @@ constexpr const char* kEscapedNonAscii =
 //   parse_value TOML_ASSERT_ASSUMEs it holds none; ',' and missing values are refused with it;
 // - "1979-05-27 0" before a terminator: parse_value scans on after the space and the digit and
 //   TOML_ASSERT_ASSUMEs no terminator follows; "1979-05-27T" before a non-digit: parse_time
-//   TOML_ASSERT_ASSUMEs a digit.
+//   TOML_ASSERT_ASSUMEs a digit; a value too long for toml++'s 127-character history.
 // toml++ stops at its first error; where the walk reaches one toml++ reports itself (the rest of a
 // top-level line), it reads on from the next line.
 class TextLexer {
@@ -109,6 +114,7 @@ class TextLexer {
   bool header_ = false;        // the key being read is a [table] header's name
   bool segment_start_ = true;  // a key segment may start here (a quote opens a string)
   bool after_comma_ = false;   // in an inline table, the key position follows a ','
+  int key_parts_ = 1;          // of the key being read
   std::vector<In> open_;       // the arrays and inline tables around i_, innermost last
 };
 
@@ -131,6 +137,7 @@ std::string TextLexer::run() {
         } else {
           header_ = false;
           segment_start_ = true;
+          key_parts_ = 1;
           st_ = State::kKey;
         }
         break;
@@ -206,6 +213,7 @@ std::string TextLexer::table_key() {
   }
   header_ = false;
   segment_start_ = true;
+  key_parts_ = 1;
   st_ = State::kKey;
   return {};
 }
@@ -238,6 +246,7 @@ std::string TextLexer::header_name() {
   }
   header_ = true;
   segment_start_ = true;
+  key_parts_ = 1;
   st_ = State::kKey;
   return {};
 }
@@ -256,6 +265,7 @@ std::string TextLexer::key_char() {
     segment_start_ = false;
     return string_token();
   } else if (c == '.') {
+    if (++key_parts_ > kMaxKeyParts) return fail("a key of more than 32 dotted parts");
     segment_start_ = true;
     ++i_;
   } else if (c == '=' && !header_) {
@@ -286,6 +296,7 @@ std::string TextLexer::value() {
     return string_token();
   }
   if (c == '[' || c == '{') {
+    if (open_.size() >= kMaxNesting) return fail("arrays and inline tables nested deeper than 32");
     ++i_;
     open_.push_back(c == '[' ? In::kArray : In::kTable);
     st_ = c == '[' ? State::kArrayValue : State::kTableKey;
@@ -312,8 +323,14 @@ std::string TextLexer::bare_value() {
     return fail("a date-time needs a time right after its 'T' (1979-05-27T07:32:00)");
   }
   bool spaced = false;
+  const std::size_t begin = i_;
   for (;; ++i_) {
     const unsigned char c = cur();
+    // toml++ scans a value in a history of 127 characters and steps back over what it scanned;
+    // for "1979-05-27 07:32:00" it scans on past that (TOML_ASSERT_ASSUME in step_back).
+    if (i_ - begin > kMaxBareValue) {
+      return fail("a value longer than 100 characters (only strings may be that long)");
+    }
     if (eof()) return {};
     if (c >= 0x80) return fail(kNonAscii);
     if (!terminator(c)) continue;

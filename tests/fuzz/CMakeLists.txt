@@ -115,11 +115,11 @@ function(harmoni_host_fuzz_target name smoke_args)
   add_test(NAME ${name}_smoke COMMAND ${_bin} ${_smoke})
 endfunction()
 
-# The three TOML readers get no libFuzzer smoke run: toml++ 3.3.0 (Debian 12's) itself fails
-# under the fuzzer within seconds (TOML_UNREACHABLE and TOML_ASSERT_ASSUME reached on bad text,
-# undefined behaviour in its release build; hal/common/toml_fields.hpp toml_text_check refuses
-# the cases found so far). Their mutation tests above run in the default suite; the long runs
-# are `toolchain/dev.sh test-extended`, which keeps going past a finding (-fork).
+# The three TOML readers go through hal/common/toml_fields.hpp toml_text_check, which refuses
+# what toml++ 3.3.0 (Debian 12's) would meet with TOML_UNREACHABLE or a broken
+# TOML_ASSERT_ASSUME (undefined behaviour in its release build; the fuzzer found them within
+# seconds before the check walked the text as toml++ does). Their smoke runs are as bounded as
+# the others'.
 set(_core_min firmware/core/params.cpp firmware/core/crc32.cpp firmware/core/panic.cpp)
 harmoni_host_fuzz_target(fuzz_host_link "-runs=20000 -seed=1 -max_len=1500"
   hal/posix/host_link_protocol.cpp hal/posix/host_link_key.cpp firmware/core/crc32.cpp)
@@ -128,13 +128,13 @@ harmoni_host_fuzz_target(fuzz_trace_reader "-runs=5000 -seed=1 -max_len=4096 -ma
   firmware/app/cycle_codec.cpp ${_core_min})
 harmoni_host_fuzz_target(fuzz_param_file "-runs=5000 -seed=1 -max_len=40000"
   hal/posix/param_file.cpp hal/common/read_file.cpp ${_core_min})
-harmoni_host_fuzz_target(fuzz_param_toml ""
+harmoni_host_fuzz_target(fuzz_param_toml "-runs=20000 -seed=1 -max_len=4096"
   host/cli/param_toml.cpp hal/common/toml_fields.cpp hal/common/read_file.cpp ${_core_min})
-harmoni_host_fuzz_target(fuzz_scenario ""
+harmoni_host_fuzz_target(fuzz_scenario "-runs=20000 -seed=1 -max_len=4096"
   hal/sim/scenario.cpp hal/common/toml_fields.cpp hal/common/read_file.cpp)
 harmoni_host_fuzz_target(fuzz_map_loader "-runs=5000 -seed=1 -max_len=4096"
   hal/sim/map_loader.cpp firmware/nav/nav_types.cpp hal/common/read_file.cpp)
-harmoni_host_fuzz_target(fuzz_robot_file ""
+harmoni_host_fuzz_target(fuzz_robot_file "-runs=20000 -seed=1 -max_len=4096"
   hal/robot/robot_description.cpp hal/robot/robot_fields.cpp hal/common/toml_fields.cpp
   hal/common/read_file.cpp
   ${_core_min})

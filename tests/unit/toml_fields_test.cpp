@@ -122,7 +122,7 @@ TEST(TomlTextCheck, AValuePositionHoldingATerminatorIsRefused) {
   EXPECT_EQ(parse("a = []\nb = [\n]\nc = [1, 2,]\nd = [ # c\n 1, # c\n\n 2 ]\nt = {}\n"), "");
 }
 
-TEST(TomlTextCheck, ADateFollowedByASpaceAndOneDigitOrByTAndNoDigitIsRefused) {
+TEST(TomlTextCheck, DatesAndValuesTomlWouldScanPastAreRefused) {
   // toml++ reads on after "1979-05-27 0" for a date-time, assuming no terminator follows.
   const std::string why =
       "1: a value is followed by a space and a single digit (values are separated by ','; a "
@@ -136,12 +136,38 @@ TEST(TomlTextCheck, ADateFollowedByASpaceAndOneDigitOrByTAndNoDigitIsRefused) {
             "1: a date-time needs a time right after its 'T' (1979-05-27T07:32:00)");
   EXPECT_EQ(toml_text_check("a = [1979-05-27t:32:00]\n"),
             "1: a date-time needs a time right after its 'T' (1979-05-27T07:32:00)");
+  // toml++ steps back over the whole scanned value, past its history for 125 characters.
+  EXPECT_EQ(toml_text_check("a = 1" + std::string(115, '_') + "979-05-27 00:00:00\n"),
+            "1: a value longer than 100 characters (only strings may be that long)");
+  EXPECT_EQ(toml_text_check("a = [1, " + std::string(101, '9') + "]\n"),
+            "1: a value longer than 100 characters (only strings may be that long)");
+  EXPECT_EQ(toml_text_check("a = " + std::string(100, '9') + "\n"), "");
   TomlFields f;
   ASSERT_EQ(parse_toml_fields("a = 1979-05-27 07:32:00\nb = [1979-05-27 07:32:00Z, 1979-05-27]\n",
                               "t.toml", f),
             "");
   ASSERT_NE(f.doc["a"].as_date_time(), nullptr);
   EXPECT_EQ(f.doc["a"].as_date_time()->get().time.minute, 32);
+}
+
+TEST(TomlTextCheck, KeysAndNestingDeepEnoughToOverflowTomlsRecursionAreRefused) {
+  // toml++ builds, walks and frees nested tables recursively: 300000 dotted parts overflowed the
+  // stack. 32 parts and 32 nested arrays or inline tables are the most the check passes.
+  std::string key = "a";
+  for (int k = 1; k < 32; ++k) key += ".a";
+  EXPECT_EQ(parse(key + " = 1\n"), "");
+  EXPECT_EQ(parse("[" + key + "]\nb = 1\n"), "");
+  EXPECT_EQ(toml_text_check(key + ".a = 1\n"), "1: a key of more than 32 dotted parts");
+  EXPECT_EQ(toml_text_check("x = 1\n[" + key + ".a]\n"), "2: a key of more than 32 dotted parts");
+  EXPECT_EQ(toml_text_check("t = { " + key + ".a = 1 }\n"),
+            "1: a key of more than 32 dotted parts");
+  EXPECT_EQ(parse("a = " + std::string(32, '[') + std::string(32, ']') + "\n"), "");
+  EXPECT_EQ(toml_text_check("a = " + std::string(33, '[') + std::string(33, ']') + "\n"),
+            "1: arrays and inline tables nested deeper than 32");
+  std::string tables;
+  for (int k = 0; k < 33; ++k) tables += "{ a = ";
+  EXPECT_EQ(toml_text_check("t = " + tables + "1" + std::string(33, '}') + "\n"),
+            "1: arrays and inline tables nested deeper than 32");
 }
 
 TEST(TomlTextCheck, SyntaxErrorsTheCheckNeedNotSeeGetTomlsOwnMessage) {
