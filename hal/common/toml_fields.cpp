@@ -44,13 +44,13 @@ std::vector<TomlField> in_file_order(std::vector<Positioned> v) {
 }
 
 constexpr const char* kNonAscii = "a non-ASCII byte outside a string or comment";
+constexpr const char* kEscapedNonAscii =
+    "a backslash before a non-ASCII character (TOML has no such escape)";
 // toml++ builds, walks and frees the tables a dotted key and nested values make recursively: a
 // few hundred thousand parts overflow the stack, so they are limited far below that.
 constexpr int kMaxKeyParts = 32;
 constexpr std::size_t kMaxNesting = 32;     // arrays and inline tables, one in another
 constexpr std::size_t kMaxBareValue = 100;  // characters; toml++ 3.3 scans at most 127
-constexpr const char* kEscapedNonAscii =
-    "a backslash before a non-ASCII character (TOML has no such escape)";
 
 // toml_text_check after its control-character pass: the text walked the way toml++ 3.3's parser
 // (parser.inl) walks it, so that a quote opens a string only where toml++ reads one (where a key

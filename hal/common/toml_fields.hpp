@@ -33,7 +33,9 @@ double toml_number(const toml::node& n);
 // allows none there), or after a backslash in a string; a value position holding a terminator
 // (a ',', ']', '}', '#' or line end after '=', a '}' or ',' where an array needs a value, a
 // ',' where an inline table needs a key); a table header without a name; a date followed by a
-// space and one digit. Valid TOML always passes. Returns "" or "LINE: what is wrong".
+// space and one digit, or a 'T' and no digit; a number, date or time over 100 characters; a key
+// of more than 32 dotted parts, or arrays and inline tables nested deeper than 32 (toml++ recurses
+// through them). Valid TOML within those limits passes. Returns "" or "LINE: what is wrong".
 std::string toml_text_check(const std::string& text);
 
 // Parses `text` (`source` names it in toml++'s own messages); returns "" on success, else
