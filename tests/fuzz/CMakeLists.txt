@@ -129,12 +129,15 @@ harmoni_host_fuzz_target(fuzz_trace_reader "-runs=5000 -seed=1 -max_len=4096 -ma
 harmoni_host_fuzz_target(fuzz_param_file "-runs=5000 -seed=1 -max_len=40000"
   hal/posix/param_file.cpp hal/common/read_file.cpp ${_core_min})
 harmoni_host_fuzz_target(fuzz_param_toml "-runs=20000 -seed=1 -max_len=4096"
-  host/cli/param_toml.cpp hal/common/toml_fields.cpp hal/common/read_file.cpp ${_core_min})
+  host/cli/param_toml.cpp hal/common/toml_fields.cpp hal/common/toml_text_check.cpp
+  hal/common/read_file.cpp ${_core_min})
 harmoni_host_fuzz_target(fuzz_scenario "-runs=20000 -seed=1 -max_len=4096"
-  hal/sim/scenario.cpp hal/common/toml_fields.cpp hal/common/read_file.cpp)
+  hal/sim/scenario.cpp hal/common/toml_fields.cpp hal/common/toml_text_check.cpp
+  hal/common/read_file.cpp)
 harmoni_host_fuzz_target(fuzz_map_loader "-runs=5000 -seed=1 -max_len=4096"
   hal/sim/map_loader.cpp firmware/nav/nav_types.cpp hal/common/read_file.cpp)
 harmoni_host_fuzz_target(fuzz_robot_file "-runs=20000 -seed=1 -max_len=4096"
   hal/robot/robot_description.cpp hal/robot/robot_fields.cpp hal/common/toml_fields.cpp
+  hal/common/toml_text_check.cpp
   hal/common/read_file.cpp
   ${_core_min})
