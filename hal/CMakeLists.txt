@@ -9,6 +9,7 @@ file(GLOB HARMONI_HAL_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/posix/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/socketcan/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/target/bringup_*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/ydlidar/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
 list(FILTER HARMONI_HAL_SOURCES EXCLUDE REGEX ".*_main\\.cpp$")
 add_library(harmoni_hal STATIC ${HARMONI_HAL_SOURCES})
