@@ -297,11 +297,14 @@ void Controller::update_navigation(const ArmKin& lra, CycleOutput& out) {
   x_lra_m_ = lra.flange.p_m.x() - lra_home_.p_m.x();
   gamma_lra_rad_ = arm::flange_twist_rad(lra.flange.R, lra_home_.R);  // eq. 8
   const bool stale = (fault_flags_ & (kFaultLraStateLost | kFaultFraStateLost)) != 0;
-  if (modes_.mode() != Mode::Nav || stale) {
+  // No scan for kScanLostFrames: nothing is commanded (the base stops) until one arrives.
+  if (modes_.mode() != Mode::Nav || stale || scan_age_frames_ > kScanLostFrames) {
     nav_cmd_ = modes::NavCommand{};
     return;
   }
-  nav_cmd_ = nav_map_.update(x_lra_m_, gamma_lra_rad_, obstacle_near_, nav_map_cfg_);  // eq. 7, 8
+  // An old scan may miss what came near since: drive at the near-obstacle gain.
+  const bool near = obstacle_near_ || scan_age_frames_ > kScanStaleFrames;
+  nav_cmd_ = nav_map_.update(x_lra_m_, gamma_lra_rad_, near, nav_map_cfg_);  // eq. 7, 8
 }
 
 }  // namespace harmoni::app

@@ -99,6 +99,15 @@ void Controller::step(const CycleInput& in, CycleOutput& out) {
   apply_params(in, out, log);
   if (config_changes_ != params_.change_count()) refresh_configs();
   track_arm_freshness(in, out);
+  // The scan's age: a lidar that stalls or goes away makes navigation slow, then stop
+  // (update_navigation); the fault bit says so in telemetry and `harmoni ctl status`.
+  if (in.has_scan) {
+    scan_age_frames_ = 0;
+  } else if (scan_age_frames_ < kScanLostFrames + 1) {
+    ++scan_age_frames_;
+  }
+  fault_flags_ = scan_age_frames_ > kScanStaleFrames ? (fault_flags_ | kFaultScanStale)
+                                                     : (fault_flags_ & ~kFaultScanStale);
   if (in.has_base_pose) pose_ = in.base_pose;
 
   exec_.run_frame([&](std::size_t task) {

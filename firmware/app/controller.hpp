@@ -133,6 +133,7 @@ class Controller {
 
   std::uint32_t lra_age_frames_ = 0;
   std::uint32_t fra_age_frames_ = 0;
+  std::uint32_t scan_age_frames_ = 0;  // frames since the last lidar scan
   std::uint32_t fault_flags_ = 0;
   std::uint32_t log_dropped_ = 0;
 };

@@ -130,7 +130,14 @@ enum FaultFlag : std::uint32_t {
   kFaultLraTorqueNonFinite = 1u << 2,
   kFaultFraTorqueNonFinite = 1u << 3,
   kFaultBaseStopped = 1u << 4,  // the base supervisor latched a stop (see its stop reasons)
+  kFaultScanStale = 1u << 5,    // no lidar scan for kScanStaleFrames: slow, then stop
 };
+
+// A scan older than this drives the base as near an obstacle (K_v near, DESIGN §1); older than
+// kScanLostFrames, navigation commands nothing (the base stops) until a scan arrives. The X4
+// sends about 7 revolutions a second; the driver hands none over once it is stale for 500 ms.
+inline constexpr std::uint32_t kScanStaleFrames = 500;
+inline constexpr std::uint32_t kScanLostFrames = 1500;
 // The name of one fault bit ("LRA state lost"); nullptr for a bit no FaultFlag defines.
 const char* fault_flag_name(std::uint32_t bit);
 // Every set bit by name, comma-separated ("bit N" for unnamed ones), "none" for 0. Truncates to

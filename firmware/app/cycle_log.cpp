@@ -329,6 +329,8 @@ const char* fault_flag_name(std::uint32_t bit) {
       return "FRA torque not finite";
     case kFaultBaseStopped:
       return "base stopped";
+    case kFaultScanStale:
+      return "lidar scan stale";
     default:
       return nullptr;
   }

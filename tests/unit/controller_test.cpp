@@ -289,6 +289,40 @@ TEST(Controller, StaleArmStateStopsTheBaseAndRaisesAFault) {
   EXPECT_TRUE(r.notified(Notification::kArmStateRestored));
 }
 
+TEST(Controller, AStaleScanSlowsTheBaseToTheNearObstacleGainThenStopsIt) {
+  // A lidar that stalls or goes away hands over no scans (hal/ydlidar): the core's scan age
+  // grows. Past kScanStaleFrames the base drives at K_v near (DESIGN §1), past kScanLostFrames
+  // it gets no command, and a new scan restores both.
+  Rig r;
+  r.in.lra.q_rad[1] += 0.25;  // leader pushed forward
+  r.in.has_scan = true;       // an empty room: no return on any beam
+  r.step();
+  const double dx = r.out.telemetry.x_lra_m;
+  const double v_free = std::min(0.5, 0.5 * dx / 0.35);
+  const double v_near = 0.2 * dx / 0.35;
+  ASSERT_NEAR(r.out.telemetry.v_x_cmd_mps, v_free, 1e-9);
+  ASSERT_EQ(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
+  r.in.has_scan = false;
+  r.step(static_cast<int>(kScanStaleFrames));  // age kScanStaleFrames: not stale yet
+  EXPECT_NEAR(r.out.telemetry.v_x_cmd_mps, v_free, 1e-9);
+  EXPECT_EQ(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
+  r.step();
+  EXPECT_NEAR(r.out.telemetry.v_x_cmd_mps, v_near, 1e-9);
+  EXPECT_NE(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
+  EXPECT_FALSE(r.out.telemetry.obstacle_near);  // slowed for the age, not for an obstacle
+  r.step(static_cast<int>(kScanLostFrames - kScanStaleFrames - 1));  // age kScanLostFrames
+  EXPECT_NEAR(r.out.telemetry.v_x_cmd_mps, v_near, 1e-9);
+  r.step();
+  EXPECT_EQ(r.out.telemetry.v_x_cmd_mps, 0.0);
+  EXPECT_EQ(r.out.telemetry.v_gamma_cmd_radps, 0.0);
+  r.step(5000);  // stays stopped however long it lasts
+  EXPECT_EQ(r.out.telemetry.v_x_cmd_mps, 0.0);
+  r.in.has_scan = true;
+  r.step();
+  EXPECT_NEAR(r.out.telemetry.v_x_cmd_mps, v_free, 1e-9);
+  EXPECT_EQ(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
+}
+
 TEST(Controller, ParameterCommitLandsAtTheFrameBoundary) {
   Rig r;
   r.in.params.commit_id = 7;

@@ -24,8 +24,12 @@ struct BaseLoop {
     in.lra.q_rad = modes::kLraHome_rad;
     in.fra.q_rad = modes::kFraCarry_rad;
   }
+  std::uint64_t frame = 0;
   void step(int frames) {
     for (int i = 0; i < frames; ++i) {
+      // An empty room's scan at the X4's ~7 Hz: without scans the core stops the base
+      // (kScanLostFrames).
+      in.has_scan = frame++ % 143 == 0;
       in.can_rx.clear();
       for (const core::CanFrame& f : from_base) (void)in.can_rx.try_push_back(f);
       ctl->step(in, out);

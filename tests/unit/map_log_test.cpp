@@ -439,6 +439,7 @@ TEST(LogNames, FaultFlagsAreNamedBitByBit) {
   EXPECT_STREQ(format_fault_flags(0, b, sizeof b), "none");
   EXPECT_STREQ(format_fault_flags(kFaultLraStateLost | kFaultBaseStopped, b, sizeof b),
                "LRA state lost, base stopped");
+  EXPECT_STREQ(format_fault_flags(kFaultScanStale, b, sizeof b), "lidar scan stale");
   EXPECT_STREQ(format_fault_flags(1u << 9, b, sizeof b), "bit 9");
   char tiny[8];
   format_fault_flags(kFaultFraTorqueNonFinite, tiny, sizeof tiny);
