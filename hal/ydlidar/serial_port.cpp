@@ -37,12 +37,9 @@ std::string set_raw_baud(int fd, std::uint32_t baud) {
   return {};
 }
 
-std::string set_dtr(int fd, bool on) {
+int set_dtr(int fd, bool on) {
   int bits = TIOCM_DTR;
-  if (ioctl(fd, on ? TIOCMBIS : TIOCMBIC, &bits) != 0) {
-    return std::string(on ? "TIOCMBIS" : "TIOCMBIC") + " (DTR) failed: " + std::strerror(errno);
-  }
-  return {};
+  return ioctl(fd, on ? TIOCMBIS : TIOCMBIC, &bits) != 0 ? errno : 0;
 }
 
 void flush_input(int fd) { (void)ioctl(fd, TCFLSH, TCIFLUSH); }

@@ -9,8 +9,8 @@ namespace harmoni::hal::ydlidar {
 
 // Raw 8N1, no flow control, at `baud` (read back and checked). "" or what failed, in a sentence.
 std::string set_raw_baud(int fd, std::uint32_t baud);
-// Raises (on) or clears DTR. "" or what failed (a pseudo-terminal has no modem lines: ENOTTY).
-std::string set_dtr(int fd, bool on);
+// Raises (on) or clears DTR. 0 or the errno (a pseudo-terminal has no modem lines: ENOTTY).
+int set_dtr(int fd, bool on);
 // Discards unread input.
 void flush_input(int fd);
 // Raw mode on a pty slave (the emulator's own side), at the same speed.

@@ -115,8 +115,9 @@ std::string Driver::open_session() {
     notes += ", health ok";
   }
   // The motor through DTR (the USB adapter board); a pseudo-terminal has no modem lines.
-  if (std::string e = set_dtr(fd_, true); !e.empty()) {
-    notes += ", no DTR line (" + e + "): motor not switched";
+  if (const int e = set_dtr(fd_, true); e != 0) {
+    notes += e == ENOTTY ? std::string(", no DTR line (a pseudo-terminal?): motor not switched")
+                         : std::string(", DTR not raised: ") + std::strerror(e);
   } else {
     sleep_ns(cfg_.motor_spinup_ns);
   }
@@ -269,12 +270,6 @@ DriverCounters Driver::counters() const {
 
 std::string Driver::status_line() const {
   const DriverCounters c = counters();
-  std::string device, error;
-  {
-    std::lock_guard<std::mutex> lk(text_mu_);
-    device = device_text_;
-    error = last_error_;
-  }
   char buf[320];
   std::snprintf(buf, sizeof buf,
                 "; revolutions %" PRIu64 ", packets %" PRIu64 ", bad checks %" PRIu64
@@ -284,9 +279,15 @@ std::string Driver::status_line() const {
                 c.reopens, c.discarded);
   std::string line = "lidar: '" + cfg_.path + "' ";
   line += c.connected ? (c.stale ? "connected, stale" : "scanning") : "not connected";
-  if (!device.empty()) line += ", " + device;
-  if (!c.connected && !error.empty()) line += " (" + error + ")";
   return line + buf;
+}
+
+std::string Driver::device_line() const {
+  std::lock_guard<std::mutex> lk(text_mu_);
+  std::string line =
+      "lidar device: " + (device_text_.empty() ? std::string("none yet") : device_text_);
+  if (!connected_ && !last_error_.empty()) line += "; " + last_error_;
+  return line;
 }
 
 }  // namespace harmoni::hal::ydlidar

@@ -71,8 +71,11 @@ class Driver {
   bool take(std::uint64_t now_ns, app::LidarScan& out, std::uint64_t* capture_ns = nullptr);
 
   DriverCounters counters() const;
-  // "lidar: /dev/ttyUSB0 X4 (model 6, firmware 1.5, hardware 1), health ok; revolutions ..."
+  // Two lines for `harmoni ctl status` (each under 200 characters):
+  // "lidar: '/dev/ttyUSB0' scanning; revolutions 70, packets 1320, bad checks 0, ..."
   std::string status_line() const;
+  // "lidar device: X4 (model 6, firmware 1.5, hardware 1), health ok" (or why it is not open).
+  std::string device_line() const;
   static std::uint64_t now_ns();
 
  private:

@@ -20,7 +20,7 @@ if(HARMONI_BUILD_HOST)
   target_link_libraries(harmoni-fuzz-seeds PRIVATE harmoni_fuzz_seeds)
   set(HARMONI_MUTATION_RUNS 4000 CACHE STRING "Mutations per fuzz target in the default suite")
   foreach(t fuzz_host_link fuzz_trace_reader fuzz_param_file fuzz_param_toml fuzz_scenario
-            fuzz_map_loader fuzz_robot_file)
+            fuzz_map_loader fuzz_robot_file fuzz_ydlidar_parser)
     add_executable(mutate_${t} mutation_main.cpp ${t}.cpp)
     target_link_libraries(mutate_${t} PRIVATE harmoni_fuzz_seeds)
     target_compile_definitions(mutate_${t} PRIVATE HARMONI_FUZZ_TARGET="${t}")
@@ -132,6 +132,8 @@ harmoni_host_fuzz_target(fuzz_param_toml ""
   host/cli/param_toml.cpp hal/common/toml_fields.cpp hal/common/read_file.cpp ${_core_min})
 harmoni_host_fuzz_target(fuzz_scenario ""
   hal/sim/scenario.cpp hal/common/toml_fields.cpp hal/common/read_file.cpp)
+harmoni_host_fuzz_target(fuzz_ydlidar_parser "-runs=50000 -seed=1 -max_len=4096"
+  hal/ydlidar/ydlidar_protocol.cpp hal/ydlidar/ydlidar_scan.cpp)
 harmoni_host_fuzz_target(fuzz_map_loader "-runs=5000 -seed=1 -max_len=4096"
   hal/sim/map_loader.cpp firmware/nav/nav_types.cpp hal/common/read_file.cpp)
 harmoni_host_fuzz_target(fuzz_robot_file ""

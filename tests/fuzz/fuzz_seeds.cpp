@@ -12,6 +12,7 @@
 #include "hal/posix/host_link_protocol.hpp"
 #include "hal/posix/param_file.hpp"
 #include "hal/replay/synthetic_input.hpp"
+#include "hal/ydlidar/ydlidar_protocol.hpp"
 #include "host/cli/param_toml.hpp"
 
 namespace harmoni::fuzz {
@@ -101,11 +102,34 @@ std::vector<std::uint8_t> map_seed(const std::string& src) {
   return out;
 }
 
+std::vector<std::uint8_t> ydlidar_seed() {
+  // The scan descriptor, then two revolutions of 240 samples (a zero packet and 40-sample
+  // packets, some no-returns), a bad check code, noise and a truncated packet between them.
+  std::vector<std::uint8_t> out;
+  std::uint8_t b[hal::ydlidar::kMaxPacketBytes];
+  out.insert(out.end(), b, b + hal::ydlidar::encode_descriptor(hal::ydlidar::kTypeScan, 1, 5, b));
+  std::uint16_t s[hal::ydlidar::kMaxSamples];
+  for (int rev = 0; rev < 3; ++rev) {
+    s[0] = 4000;
+    out.insert(out.end(), b, b + hal::ydlidar::encode_packet(true, 0.0, 0.0, s, 1, b));
+    for (int k = 1; k < 240; k += 40) {
+      const int n = k + 40 <= 240 ? 40 : 240 - k;
+      for (int i = 0; i < n; ++i) s[i] = static_cast<std::uint16_t>(i % 7 == 0 ? 0 : 2000 + 37 * i);
+      const std::size_t len =
+          hal::ydlidar::encode_packet(false, 1.5 * k, 1.5 * (k + n - 1), s,
+                                      static_cast<std::size_t>(n), b, rev == 1 && k == 41);
+      out.insert(out.end(), b, b + (rev == 2 && k == 81 ? len / 2 : len));
+      if (k == 121) out.insert(out.end(), {0x00, 0xAA, 0x13, 0xA5, 0x5A});
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::string> seeded_targets() {
   return {"fuzz_host_link", "fuzz_trace_reader", "fuzz_param_file", "fuzz_param_toml",
-          "fuzz_scenario",  "fuzz_map_loader",   "fuzz_robot_file"};
+          "fuzz_scenario",  "fuzz_map_loader",   "fuzz_robot_file", "fuzz_ydlidar_parser"};
 }
 
 std::vector<std::uint8_t> seed_for(const std::string& target, const std::string& source_dir) {
@@ -116,6 +140,7 @@ std::vector<std::uint8_t> seed_for(const std::string& target, const std::string&
   if (target == "fuzz_scenario") return read(source_dir + "/hal/sim/scenarios/paper.toml");
   if (target == "fuzz_map_loader") return map_seed(source_dir);
   if (target == "fuzz_robot_file") return read(source_dir + "/hal/robot/hunter-panda.toml");
+  if (target == "fuzz_ydlidar_parser") return ydlidar_seed();
   return {};
 }
 

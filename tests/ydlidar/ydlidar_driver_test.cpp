@@ -81,7 +81,7 @@ TEST(YdlidarDriver, StartsWithInfoAndHealthAndDeliversWholeRevolutions) {
   EXPECT_EQ(ec.health, 1u);
   EXPECT_EQ(ec.starts, 1u);
   EXPECT_GE(ec.stops, 1u);  // stop first, as the vendor asks
-  const std::string line = r.drv->status_line();
+  const std::string line = r.drv->device_line();
   EXPECT_NE(line.find("X4 (model 6, firmware 1.5, hardware 1)"), std::string::npos) << line;
   EXPECT_NE(line.find("health ok"), std::string::npos) << line;
   EXPECT_NE(line.find("no DTR line"), std::string::npos) << line;  // a pty has no modem lines
@@ -108,7 +108,7 @@ TEST(YdlidarDriver, HealthFallsBackToA592) {
   Rig r(ec);
   ASSERT_EQ(r.start(), "");
   EXPECT_EQ(r.emu.counters().health, 1u);
-  EXPECT_NE(r.drv->status_line().find("health ok"), std::string::npos);
+  EXPECT_NE(r.drv->device_line().find("health ok"), std::string::npos);
 }
 
 TEST(YdlidarDriver, HealthErrorRefusesToStart) {
@@ -211,6 +211,10 @@ TEST(YdlidarDriver, UnpluggedDeviceIsReopenedOnceItIsBackAndSaidOnce) {
   EXPECT_EQ(r.said.count("lost"), 1);
   EXPECT_EQ(r.said.count("reopening once a second"), 1);
   EXPECT_NE(r.drv->status_line().find("not connected"), std::string::npos);
+  EXPECT_NE(r.drv->device_line().find("cannot open '" + link + "'"), std::string::npos)
+      << r.drv->device_line();
+  EXPECT_LT(r.drv->status_line().size(), 200u);
+  EXPECT_LT(r.drv->device_line().size(), 200u);
   EXPECT_EQ(r.drv->counters().reopens, 0u);
   ASSERT_EQ(r.emu.replug(), "");
   ASSERT_TRUE(eventually([&] { return r.drv->counters().reopens == 1; }));
