@@ -76,7 +76,8 @@ endif()
 # The robot backend (hal/target: TargetWorld and harmoni-fw --robot): the arms over hal/franka,
 # the Hunter over SocketCAN. Built on the stand-in in a host build, it also takes the MuJoCo
 # bench for the hardware-in-the-loop run.
-add_library(harmoni_target STATIC target/target_world.cpp target/robot_run.cpp)
+add_library(harmoni_target STATIC target/target_world.cpp target/robot_run.cpp
+  target/lidar_sensors.cpp)
 target_link_libraries(harmoni_target PUBLIC harmoni_hal harmoni_franka PRIVATE harmoni_flags)
 if(TARGET harmoni_sim_bench)
   target_link_libraries(harmoni_target PRIVATE harmoni_sim_bench)

@@ -16,6 +16,7 @@
 #include "hal/robot/robot_description.hpp"
 #include "hal/sim/room.hpp"
 #include "hal/sim/scenario.hpp"
+#include "hal/target/lidar_sensors.hpp"
 #include "hal/target/target_world.hpp"
 #if HARMONI_HIL_BENCH
 #include "franka_standin/bench.h"
@@ -50,27 +51,6 @@ FrankaHandConfig hand_config(const RobotDescription& r) {
   c.epsilon_outer_m = r.hand.epsilon_outer_m;
   return c;
 }
-
-// Until the sensors issue lands, a robot without the simulated world has no lidar and no
-// marker detection: the core gets the start pose once and dead-reckons from the Hunter's
-// odometry (the base then drives on the known map only, and nothing switches to arm mode).
-class StartPoseOnly : public SensorSource {
- public:
-  explicit StartPoseOnly(const app::BasePose& p) : pose_(p) {}
-  std::string open() override { return {}; }
-  void read(std::uint64_t frame, app::CycleInput& in) override {
-    if (frame != 0) return;
-    in.has_base_pose = true;
-    in.base_pose = pose_;
-  }
-  std::string describe() const override {
-    return "sensors: none yet (no lidar, no camera); the base pose fixed once at the scenario's "
-           "start, then the Hunter's odometry";
-  }
-
- private:
-  app::BasePose pose_;
-};
 
 void print_ages(std::FILE* out, const char* what, const AgeHistogram& h) {
   std::fprintf(out, "%s: p50 %.0f us  p99 %.0f us  max %.0f us  (%" PRIu64 " frames)\n", what,
@@ -211,8 +191,10 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
                "harmoni-fw: libfranka stand-in: both arms and the Hand are the MuJoCo bench "
                "(hardware in the loop)\n");
 #else
-  own_sensors =
-      std::make_unique<StartPoseOnly>(app::BasePose{sc.start_x_m, sc.start_y_m, sc.start_yaw_rad});
+  // The lidar on the robot file's serial port (the camera's issue is still open).
+  own_sensors = std::make_unique<LidarSensors>(
+      robot.devices.lidar_serial, app::BasePose{sc.start_x_m, sc.start_y_m, sc.start_yaw_rad},
+      [out](const std::string& m) { std::fprintf(out, "harmoni-fw: %s\n", m.c_str()); });
   parts.sensors = own_sensors.get();
 #endif
   if (std::string e = parts.sensors->open(); !e.empty()) return fail(1, e);

@@ -5,6 +5,7 @@
 // same interfaces (hal/sim/bench), and the README says which inputs are real.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "firmware/app/cycle_io.hpp"
 
@@ -24,6 +25,9 @@ class SensorSource {
   // One line per input for the start-up banner and `harmoni ctl status`:
   // "lidar: simulated ray cast (scenario paper)".
   virtual std::string describe() const = 0;
+  // Every line for `harmoni ctl status` (thread-safe: the host link's thread asks): describe()
+  // and, for a real device, its counters.
+  virtual std::vector<std::string> status_lines() const { return {describe()}; }
 };
 
 // Where the operator's keys and the visual flag live. On the robot the keys arrive over the host

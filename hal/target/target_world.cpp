@@ -172,7 +172,9 @@ std::vector<std::string> TargetWorld::status_lines() const {
   } else {
     lines.push_back("hand: none");
   }
-  if (parts_.sensors != nullptr) lines.push_back(parts_.sensors->describe());
+  if (parts_.sensors != nullptr) {
+    for (const std::string& l : parts_.sensors->status_lines()) lines.push_back(l);
+  }
   return lines;
 }
 

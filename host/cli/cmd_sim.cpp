@@ -23,7 +23,8 @@ void on_sim_signal(int) { g_sim_stop = 1; }
 constexpr const char* kDescription =
     "harmoni sim: the paper's task in simulation.\n"
     "  harmoni sim [--scenario NAME|FILE] [--condition haptic|no-haptic|distraction] [--seed N]\n"
-    "              [--log FILE] [--trace FILE] [--base-can IFACE] [--json] [--quiet]\n"
+    "              [--log FILE] [--trace FILE] [--base-can IFACE] [--lidar raycast|pty]\n"
+    "              [--json] [--quiet]\n"
     "              [--link ADDR:PORT [--link-public] [--key FILE]] [--params FILE] [--linger S]\n"
     "              [--realtime|--fast] [--max-time S] [--robot FILE]\n"
     "  harmoni sim [--scenario NAME|FILE] --write-map FILE.yaml\n";
@@ -75,7 +76,8 @@ void print_summary(const hal::SimSummary& s, const hal::SimOptions& o, bool json
   std::printf("  frames               %" PRIu64 " (%.1f s), real-time factor %.2f\n", s.frames,
               static_cast<double>(s.frames) / 1000.0, s.realtime_factor);
   std::printf("  worst frame compute  %.1f us\n", s.worst_frame_us);
-  if (o.realtime || !o.base_can.empty()) {
+  if (!s.lidar_status.empty()) std::printf("  %s\n", s.lidar_status.c_str());
+  if (o.realtime || !o.base_can.empty() || o.lidar_pty) {
     std::printf("  paced at real time   late frames %" PRIu64 ", task overruns %" PRIu64 "\n",
                 s.late_wakeups, s.overruns);
   }
@@ -130,6 +132,21 @@ int cmd_sim(int argc, char** argv) {
                  "drive the Hunter (or harmoni hunter-emu --can IFACE) over SocketCAN, paced at "
                  "real time")
       ->type_name("IFACE");
+  app.add_option_function<std::string>(
+         "--lidar",
+         [&opt](const std::string& l) {
+           if (l == "raycast") {
+             opt.lidar_pty = false;
+           } else if (l == "pty") {
+             opt.lidar_pty = true;
+           } else {
+             throw hal::cli::BadValue("--lidar is raycast or pty, not '" + l + "'");
+           }
+         },
+         "raycast (the default: the ray cast handed to the core as beams) or pty (the ray cast "
+         "through the YDLidar X4 emulator on a pseudo-terminal and the real driver, paced at "
+         "real time)")
+      ->type_name("raycast|pty");
   app.add_option("--link", opt.link.link,
                  "serve the host link as harmoni-fw does (UDP; port 0 picks a free one)")
       ->type_name("ADDR:PORT");

@@ -29,6 +29,14 @@ set_tests_properties(sim_cli_paper_completes PROPERTIES
 add_test(NAME sim_cli_rejects_bad_condition COMMAND harmoni sim --condition fast)
 set_tests_properties(sim_cli_rejects_bad_condition PROPERTIES
   PASS_REGULAR_EXPRESSION "--condition is haptic, no-haptic or distraction, not 'fast'")
+add_test(NAME sim_cli_rejects_bad_lidar COMMAND harmoni sim --lidar serial)
+set_tests_properties(sim_cli_rejects_bad_lidar PROPERTIES
+  PASS_REGULAR_EXPRESSION "--lidar is raycast or pty, not 'serial'")
+# The paper run through the YDLidar X4 emulator on a pty and the real driver (hal/ydlidar),
+# paced at real time: it completes without a collision.
+add_test(NAME sim_cli_paper_completes_lidar_pty COMMAND harmoni sim --quiet --json --lidar pty)
+set_tests_properties(sim_cli_paper_completes_lidar_pty PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"completed\":true.*\"collisions\":0," TIMEOUT 600)
 
 if(HARMONI_BUILD_BENCH)
   find_package(benchmark REQUIRED)

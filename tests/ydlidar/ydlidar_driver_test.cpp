@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "hal/target/lidar_sensors.hpp"
 #include "hal/ydlidar/ydlidar_emulator.hpp"
 
 namespace harmoni::hal::ydlidar {
@@ -38,6 +39,8 @@ struct Said {
   }
 };
 
+}  // namespace
+
 template <typename Cond>
 bool eventually(Cond c, double seconds = 10.0) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -47,6 +50,8 @@ bool eventually(Cond c, double seconds = 10.0) {
   }
   return c();
 }
+
+namespace {
 
 struct Rig {
   Said said;
@@ -228,3 +233,40 @@ TEST(YdlidarDriver, UnpluggedDeviceIsReopenedOnceItIsBackAndSaidOnce) {
 
 }  // namespace
 }  // namespace harmoni::hal::ydlidar
+
+namespace harmoni::hal {
+namespace {
+
+TEST(LidarSensors, TheRobotsSensorSourceDeliversTheDriversScans) {
+  ydlidar::EmulatorConfig ec;
+  ec.range_m = [](double) { return 2.0; };
+  ydlidar::Emulator emu(ec);
+  ASSERT_EQ(emu.start(), "");
+  LidarSensors s(emu.path(), app::BasePose{1.0, 2.0, 0.5}, nullptr);
+  ASSERT_EQ(s.open(), "");
+  app::CycleInput in;
+  s.read(0, in);
+  EXPECT_TRUE(in.has_base_pose);  // the start pose, once
+  EXPECT_EQ(in.base_pose.x_m, 1.0);
+  std::uint64_t frame = 1;
+  ASSERT_TRUE(ydlidar::eventually([&] {
+    in = app::CycleInput{};
+    s.read(frame++, in);
+    EXPECT_FALSE(in.has_base_pose);
+    return in.has_scan;
+  }));
+  EXPECT_NEAR(in.scan.range_m[180], 2.0, 0.006);
+  const std::vector<std::string> lines = s.status_lines();
+  ASSERT_EQ(lines.size(), 3u);
+  EXPECT_EQ(lines[1].rfind("lidar: '" + emu.path() + "' scanning; revolutions ", 0), 0u)
+      << lines[1];
+  EXPECT_EQ(lines[2].rfind("lidar device: X4 (model 6", 0), 0u) << lines[2];
+}
+
+TEST(LidarSensors, AMissingLidarIsAClearErrorAtStart) {
+  LidarSensors s("/dev/ttyUSB-nonexistent", app::BasePose{}, nullptr);
+  EXPECT_EQ(s.open(), "lidar: cannot open '/dev/ttyUSB-nonexistent': No such file or directory");
+}
+
+}  // namespace
+}  // namespace harmoni::hal

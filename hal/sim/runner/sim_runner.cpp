@@ -105,7 +105,7 @@ SimSummary run_sim(const SimOptions& opt) {
   // host link). With a bus the loop catches up after a late frame instead of skipping it: the
   // core integrates the base's feedback at 1 ms per frame. SCHED_FIFO only with the host link: a
   // loop catching up at FIFO priority would starve an emulator process on the same machine.
-  const bool paced = !opt.base_can.empty() || opt.realtime;
+  const bool paced = !opt.base_can.empty() || opt.realtime || opt.lidar_pty;
   lo.pacing = paced ? Pacing::kRealTime : Pacing::kAsFastAsPossible;
   lo.rt.catch_up = !opt.base_can.empty();
   lo.fifo = !opt.link.link.empty();
@@ -128,6 +128,7 @@ SimSummary run_sim(const SimOptions& opt) {
     sum.error_status = 1;
   }
   sum.link_counters = r.link_counters;
+  sum.lidar_status = world->lidar_status();
   sum.late_wakeups = r.late_wakeups;
   sum.overruns = ctl->executive().total_overruns();
   sum.frames = r.frames;

@@ -33,6 +33,10 @@ struct SimOptions {
   // `harmoni hunter-emu --can IFACE` in another process) instead of the in-process emulator.
   // The loop then runs paced at real time, and the base pose comes from the 0x221 odometry.
   std::string base_can;
+  // The lidar: false, the ray cast handed to the core as ready beams (deterministic); true, the
+  // ray cast through the YDLidar X4 emulator on a pseudo-terminal and the real driver
+  // (hal/ydlidar), paced at real time like base_can.
+  bool lidar_pty = false;
   std::function<void(const std::string&)> progress;  // a line every few simulated seconds
   // The host link, as on harmoni-fw (--link, --key, --params): people tune the simulated robot
   // with `harmoni ctl` exactly as the real one. Commands enter the recorded trace, so a replay
@@ -70,6 +74,7 @@ struct SimSummary {
   std::uint64_t late_wakeups = 0;  // paced runs: frames started more than 2 ms late
   std::uint64_t overruns = 0;      // paced runs: executive task-budget overruns
   std::string link_counters;       // the host link's counters line, if it ran
+  std::string lidar_status;        // with lidar_pty: the driver's counters at the end
 };
 
 SimSummary run_sim(const SimOptions& opt);

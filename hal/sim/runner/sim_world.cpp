@@ -12,6 +12,8 @@
 #include "hal/sim/mujoco/arm_plant.hpp"
 #include "hal/sim/runner/operator_view.hpp"
 #include "hal/socketcan/socketcan_bus.hpp"
+#include "hal/ydlidar/ydlidar_driver.hpp"
+#include "hal/ydlidar/ydlidar_emulator.hpp"
 
 namespace harmoni::hal {
 namespace {
@@ -35,6 +37,19 @@ OperatorConfig operator_config(const SimOptions& opt) {
   return c;
 }
 
+// `harmoni ctl status` in a simulation with the emulated lidar: the driver's two lines.
+class LidarLines : public Devices {
+ public:
+  explicit LidarLines(const ydlidar::Driver& d) : d_(d) {}
+  std::vector<std::string> status_lines() const override {
+    return {d_.status_line(), d_.device_line()};
+  }
+  std::string recover() override { return {}; }
+
+ private:
+  const ydlidar::Driver& d_;
+};
+
 }  // namespace
 
 SimWorld::SimWorld(const SimOptions& opt)
@@ -43,6 +58,7 @@ SimWorld::SimWorld(const SimOptions& opt)
       plant_(std::make_unique<sim::ArmPlant>()),
       grid_(std::make_shared<nav::OccupancyGrid>()),
       emu_(emulator_config(opt.robot)),
+      lidar_rng_(opt.seed * 104729u + 3u),
       op_(opt.scenario, operator_config(opt), opt.seed),
       rng_(opt.seed * 7919u + 17u),
       lidar_(lidar_model(opt.robot)),
@@ -53,7 +69,53 @@ SimWorld::SimWorld(const SimOptions& opt)
   bus_pose_ = sim::Pose2D{sc_.start_x_m, sc_.start_y_m, sc_.start_yaw_rad};
 }
 
-SimWorld::~SimWorld() = default;
+SimWorld::~SimWorld() {
+  // The driver first (it stops the scan), then the device.
+  if (lidar_drv_) lidar_drv_->stop();
+  if (lidar_emu_) lidar_emu_->stop();
+}
+
+double SimWorld::emulated_range_m(double angle_cw_deg) {
+  sim::Pose2D p;
+  if (!lidar_pose_.read(p)) return 0.0;
+  const LidarModel& m = lidar_;
+  const double c = std::cos(p.yaw_rad), s = std::sin(p.yaw_rad);
+  const double sx = p.x_m + c * m.mount_x_m - s * m.mount_y_m;
+  const double sy = p.y_m + s * m.mount_x_m + c * m.mount_y_m;
+  // The X4 measures clockwise; the simulator's angles (and the core's beams) run
+  // counter-clockwise.
+  const double a = p.yaw_rad + m.mount_yaw_rad - angle_cw_deg * kPi / 180.0;
+  const double r = cast_ray(sc_, sx, sy, a, m.range_max_m, m.height_m);
+  std::normal_distribution<double> noise(0.0, m.noise_m);
+  const double n = noise(lidar_rng_);
+  return (std::isfinite(r) && r >= m.range_min_m) ? r + n : 0.0;
+}
+
+std::string SimWorld::start_lidar() {
+  ydlidar::EmulatorConfig ec;
+  ec.seed = opt_.seed;
+  ec.range_m = [this](double cw_deg) { return emulated_range_m(cw_deg); };
+  lidar_pose_.write(sim::Pose2D{sc_.start_x_m, sc_.start_y_m, sc_.start_yaw_rad});
+  lidar_emu_ = std::make_unique<ydlidar::Emulator>(ec);
+  if (std::string e = lidar_emu_->start(); !e.empty()) return e;
+  ydlidar::DriverConfig dc;
+  dc.path = lidar_emu_->path();
+  dc.say = [p = opt_.progress](const std::string& line) {
+    if (p) p(line);
+  };
+  lidar_drv_ = std::make_unique<ydlidar::Driver>(dc);
+  if (std::string e = lidar_drv_->start(); !e.empty()) return "lidar: " + e;
+  lidar_devices_ = std::make_unique<LidarLines>(*lidar_drv_);
+  if (opt_.progress) opt_.progress(lidar_drv_->device_line());
+  return {};
+}
+
+Devices* SimWorld::devices() { return lidar_devices_.get(); }
+
+std::string SimWorld::lidar_status() const {
+  return lidar_drv_ ? lidar_drv_->status_line() + "\n  " + lidar_drv_->device_line()
+                    : std::string();
+}
 
 std::string SimWorld::setup() {
   if (std::string e = plant_->load("", scene_for(sc_, opt_.robot)); !e.empty()) return e;
@@ -67,6 +129,9 @@ std::string SimWorld::setup() {
     if (bus_->open() != CanOpenError::kNone) {
       return "cannot use CAN interface '" + opt_.base_can + "': " + bus_->last_error();
     }
+  }
+  if (opt_.lidar_pty) {
+    if (std::string e = start_lidar(); !e.empty()) return e;
   }
   plant_->set_base_pose(sc_.start_x_m, sc_.start_y_m, sc_.start_yaw_rad);
   plant_->set_object_position(sc_.object_x_m, sc_.object_y_m, sc_.object_z_m + 0.02);
@@ -100,7 +165,11 @@ bool SimWorld::read(std::uint64_t f, app::CycleInput& ci) {
     for (const auto& fr : emu_tx_) (void)ci.can_rx.try_push_back(fr);
   }
   const sim::Pose2D bp = bus_ ? bus_pose_ : emu_.pose();
-  if (f % kScanEveryFrames == 0) {
+  if (lidar_drv_) {
+    // The scan as the robot gets it: bytes on a pty, parsed, assembled, binned.
+    lidar_pose_.write(bp);
+    ci.has_scan = lidar_drv_->take(ydlidar::Driver::now_ns(), ci.scan);
+  } else if (f % kScanEveryFrames == 0) {
     ci.has_scan = true;
     simulate_scan(sc_, lidar_, bp.x_m, bp.y_m, bp.yaw_rad, rng_, ci.scan);
   }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "firmware/modes/mode_machine.hpp"
+#include "hal/franka/mailbox.hpp"
 #include "hal/loop/world.hpp"
 #include "hal/sim/hunter_emulator.hpp"
 #include "hal/sim/operator_model.hpp"
@@ -28,6 +29,10 @@ class ArmPlant;
 namespace harmoni::hal {
 
 class SocketCanBus;
+namespace ydlidar {
+class Emulator;
+class Driver;
+}  // namespace ydlidar
 
 // A base or reference position sampled every 10 ms (k = frame / 10), for the deviation metrics.
 struct TrackPoint {
@@ -61,6 +66,9 @@ class SimWorld : public World {
              const app::Controller& ctl) override;
   bool finished() const override { return finished_; }
   const CanStats* bus_stats() const override;
+  Devices* devices() override;
+  // With SimOptions::lidar_pty: the driver's status and device lines; else empty.
+  std::string lidar_status() const;
 
   bool completed() const { return completed_; }
   const std::string& outcome() const { return outcome_; }  // set when finished
@@ -69,6 +77,8 @@ class SimWorld : public World {
   std::uint32_t distractions() const { return op_.blanks(); }
 
  private:
+  std::string start_lidar();
+  double emulated_range_m(double angle_cw_deg);  // the emulator's thread
   void measure(std::uint64_t frame, const app::CycleOutput& out, const app::Controller& ctl,
                const sim::Pose2D& base, double base_speed_mps);
 
@@ -78,6 +88,13 @@ class SimWorld : public World {
   std::shared_ptr<nav::OccupancyGrid> grid_;
   sim::HunterEmulator emu_;
   std::unique_ptr<SocketCanBus> bus_;
+  // --lidar pty: the ray cast behind the X4 emulator, read back through the driver. The base
+  // pose reaches the emulator's thread through a mailbox; it has its own noise generator.
+  std::unique_ptr<ydlidar::Emulator> lidar_emu_;
+  std::unique_ptr<ydlidar::Driver> lidar_drv_;
+  std::unique_ptr<Devices> lidar_devices_;
+  Mailbox<sim::Pose2D> lidar_pose_;
+  std::mt19937_64 lidar_rng_;
   core::FixedVector<core::CanFrame, app::kMaxCanRx> emu_tx_;
   OperatorModel op_;
   std::mt19937_64 rng_;

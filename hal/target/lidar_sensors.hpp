@@ -1,0 +1,32 @@
+#pragma once
+// The robot's sensor source (hal/target/sensors.hpp) with the YDLidar X4 on the robot file's
+// devices.lidar_serial: revolutions from the driver's mailbox become the core's scans (none
+// while the lidar is stale, so the core's scan age grows: near-obstacle speed, then a stop).
+// No camera yet (marker detection is its own issue); the base pose fixed once at the start,
+// then the Hunter's odometry.
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "hal/target/sensors.hpp"
+#include "hal/ydlidar/ydlidar_driver.hpp"
+
+namespace harmoni::hal {
+
+class LidarSensors : public SensorSource {
+ public:
+  LidarSensors(const std::string& serial, const app::BasePose& start,
+               std::function<void(const std::string&)> say);
+  std::string open() override;  // opens the lidar: a clear error if it is missing or silent
+  void read(std::uint64_t frame, app::CycleInput& in) override;
+  std::string describe() const override;
+  std::vector<std::string> status_lines() const override;
+  const ydlidar::Driver& driver() const { return *driver_; }
+
+ private:
+  std::unique_ptr<ydlidar::Driver> driver_;
+  app::BasePose start_;
+};
+
+}  // namespace harmoni::hal
