@@ -586,6 +586,22 @@ TEST(SimHostLink, ATunedRunReplaysByteForByte) {
             std::string::npos);
 }
 
+TEST(HostLinkLidar, CtlStatusShowsTheEmulatedLidarsCountersAndDevice) {
+  // harmoni sim --lidar pty: the X4 driver's lines reach `harmoni ctl status`.
+  Target sim(TargetKind::kSim);
+  ASSERT_TRUE(sim.start(10, "--max-time 5 --lidar pty")) << sim.output();
+  usleep(1500000);  // a few revolutions
+  const auto r = run_cli("ctl " + sim.link() + " status");
+  ASSERT_EQ(r.rc, 0) << r.out;
+  EXPECT_NE(r.out.find("lidar: '/dev/pts/"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("' scanning; revolutions "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("bad checks 0"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lidar device: X4 (model 6, firmware 1.5, hardware 1), health ok"),
+            std::string::npos)
+      << r.out;
+  sim.stop();
+}
+
 INSTANTIATE_TEST_SUITE_P(Targets, HostLinkE2E,
                          ::testing::Values(TargetKind::kSim, TargetKind::kFirmware), kind_name);
 INSTANTIATE_TEST_SUITE_P(Targets, HostLinkPersistence,
