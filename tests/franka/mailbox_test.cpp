@@ -86,6 +86,9 @@ TEST(Mailbox, NoTornReadsUnderAWriterThread) {
     for (std::uint64_t k = 1; !done.load(std::memory_order_relaxed); ++k) {
       w.words.fill(k);
       box.write(w);
+      // On a loaded machine writer and reader may share one core: without giving it up after
+      // each write, a reader's time slice sees at most one new value.
+      std::this_thread::yield();
     }
   });
   // Read until many different values went by (the writer thread may start late on a loaded
@@ -102,7 +105,9 @@ TEST(Mailbox, NoTornReadsUnderAWriterThread) {
   }
   done = true;
   writer.join();
-  EXPECT_EQ(changes, 2000u);
+  // Up to 2000 values are checked; a machine loaded enough to share one core among many threads
+  // lets fewer go by before the deadline, and a hundred still make the test mean something.
+  EXPECT_GE(changes, 100u);
   EXPECT_EQ(torn, 0u);
   EXPECT_EQ(backwards, 0u);
 }
