@@ -6,6 +6,7 @@ file(GLOB HARMONI_FIRMWARE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/base/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/nav/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/modes/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/loc/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/app/*.cpp)
 add_library(harmoni_firmware STATIC ${HARMONI_FIRMWARE_SOURCES})
 target_include_directories(harmoni_firmware PUBLIC ${PROJECT_SOURCE_DIR})

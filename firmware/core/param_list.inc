@@ -225,3 +225,52 @@ HARMONI_PARAM(kModesDetectionGap, 453, "modes.detection_gap", Int, 300, 1, 5000,
               "Frames without any marker detection after which the detection count restarts")
 HARMONI_PARAM(kNavMapVGammaMax, 454, "teleop.v_gamma_max", Float, 0.5, 0.0, 1.5, "rad/s", true,
               "Cap of the base turn rate the leader commands (eq. 8)")
+// --- loc: the particle filter in the known map (firmware/loc; amcl's names in brackets) ---
+HARMONI_PARAM(kLocEnabled, 500, "loc.enabled", Bool, 1, 0, 1, "", false,
+              "Localise with the particle filter; 0: take the HAL's pose fixes and dead-reckon between them")
+HARMONI_PARAM(kLocParticles, 501, "loc.particles", Int, 500, 10, 1000, "particles", false,
+              "Particle count, fixed (amcl min/max_particles)")
+HARMONI_PARAM(kLocParticlesPerSlice, 502, "loc.particles_per_slice", Int, 50, 1, 1000, "particles", false,
+              "Particles predicted and weighed per 1 ms frame (the fixed slice)")
+HARMONI_PARAM(kLocBeamStride, 503, "loc.beam_stride", Int, 3, 1, 30, "beams", false,
+              "Every this many of the 360 beams enters the sensor model (laser_max_beams)")
+HARMONI_PARAM(kLocZHit, 504, "loc.z_hit", Float, 0.95, 0.0, 1.0, "", false,
+              "Weight of the likelihood-field hit term (laser_z_hit)")
+HARMONI_PARAM(kLocZRand, 505, "loc.z_rand", Float, 0.05, 0.0, 1.0, "", false,
+              "Weight of the random-measurement term: unknown obstacles (laser_z_rand)")
+HARMONI_PARAM(kLocSigmaHit, 506, "loc.sigma_hit_m", Float, 0.05, 0.005, 1.0, "m", false,
+              "Standard deviation of the hit term (laser_sigma_hit)")
+HARMONI_PARAM(kLocMaxDist, 507, "loc.likelihood_max_dist_m", Float, 1.0, 0.1, 5.0, "m", false,
+              "Distance field clamp: a beam this far from the map is unexplained (laser_likelihood_max_dist)")
+HARMONI_PARAM(kLocAlpha1, 508, "loc.odom_alpha1", Float, 0.05, 0.0, 2.0, "rad2/rad2", false,
+              "Rotation noise from rotation (odom_alpha1, Probabilistic Robotics Table 5.6)")
+HARMONI_PARAM(kLocAlpha2, 509, "loc.odom_alpha2", Float, 0.01, 0.0, 2.0, "rad2/m2", false,
+              "Rotation noise from translation (odom_alpha2)")
+HARMONI_PARAM(kLocAlpha3, 510, "loc.odom_alpha3", Float, 0.01, 0.0, 2.0, "m2/m2", false,
+              "Translation noise from translation (odom_alpha3)")
+HARMONI_PARAM(kLocAlpha4, 511, "loc.odom_alpha4", Float, 0.01, 0.0, 2.0, "m2/rad2", false,
+              "Translation noise from rotation (odom_alpha4)")
+HARMONI_PARAM(kLocUpdateMinD, 512, "loc.update_min_d_m", Float, 0.05, 0.0, 2.0, "m", false,
+              "Travel between filter updates (update_min_d)")
+HARMONI_PARAM(kLocUpdateMinA, 513, "loc.update_min_a_rad", Float, 0.05, 0.0, 3.1416, "rad", false,
+              "Rotation between filter updates (update_min_a)")
+HARMONI_PARAM(kLocInitSigmaXy, 514, "loc.init_sigma_xy_m", Float, 0.05, 0.0, 2.0, "m", false,
+              "Spread of the particles around the initial pose (initial_cov_xx, as a deviation)")
+HARMONI_PARAM(kLocInitSigmaYaw, 515, "loc.init_sigma_yaw_rad", Float, 0.03, 0.0, 3.1416, "rad", false,
+              "Heading spread around the initial pose (initial_cov_aa, as a deviation)")
+HARMONI_PARAM(kLocExplainedDist, 516, "loc.explained_dist_m", Float, 0.15, 0.01, 2.0, "m", false,
+              "A beam ending within this of a map obstacle counts as explained by the map")
+HARMONI_PARAM(kLocLostFraction, 517, "loc.lost_explained_fraction", Float, 0.5, 0.0, 1.0, "", false,
+              "Below this fraction of explained beams at the estimate an update counts as bad")
+HARMONI_PARAM(kLocLostUpdates, 518, "loc.lost_updates", Int, 10, 1, 1000, "updates", false,
+              "Bad updates in a row after which the core is lost: notification, base stopped")
+HARMONI_PARAM(kLocAlphaSlow, 519, "loc.recovery_alpha_slow", Float, 0.001, 0.0, 1.0, "", false,
+              "Long-term likelihood average rate (recovery_alpha_slow, PR Table 8.3)")
+HARMONI_PARAM(kLocAlphaFast, 520, "loc.recovery_alpha_fast", Float, 0.1, 0.0, 1.0, "", false,
+              "Short-term likelihood average rate (recovery_alpha_fast)")
+HARMONI_PARAM(kLocRecoveryRadius, 521, "loc.recovery_radius_m", Float, 1.5, 0.0, 10.0, "m", false,
+              "Random recovery particles are drawn within this of the estimate")
+HARMONI_PARAM(kLocSeed, 522, "loc.seed", Int, 1, 0, 2147483647, "", false,
+              "Seed of the filter's random numbers (same seed, same inputs: same bits)")
+HARMONI_PARAM(kLocRecoveredFraction, 523, "loc.recovered_explained_fraction", Float, 0.8, 0.0, 1.0, "", false,
+              "Once lost, localisation counts as recovered when this fraction of beams is explained again")
