@@ -111,18 +111,28 @@ void HunterEmulator::integrate() {
   steer_rad_ = clampd(toward(steer_rad_, steer_goal, cfg_.max_steer_rate_radps * kDt_s),
                       cfg_.geometry.max_inner_rad);
 
-  // Bicycle model about the rear-axle midpoint, midpoint rule for the heading.
-  const double w = yaw_rate_radps();
+  // Slip: a first-order (Ornstein-Uhlenbeck) process, discretised exactly enough at 1 ms:
+  // s += -s dt / tau + sigma sqrt(2 dt / tau) N(0, 1).
+  const OdometryError& oe = cfg_.odometry;
+  if (oe.slip_sigma > 0.0) {
+    const double a = kDt_s / oe.slip_time_constant_s;
+    slip_ += -slip_ * a + slip_rng_.gaussian(oe.slip_sigma * std::sqrt(2.0 * a));
+  }
+  // Bicycle model about the rear-axle midpoint, midpoint rule for the heading; the body moves
+  // by the wheel travel less the slip.
+  const double keep = 1.0 - slip_;
+  const double w = yaw_rate_radps() * keep;
   const double yaw_mid = pose_.yaw_rad + 0.5 * w * kDt_s;
-  pose_.x_m += v_mps_ * std::cos(yaw_mid) * kDt_s;
-  pose_.y_m += v_mps_ * std::sin(yaw_mid) * kDt_s;
+  pose_.x_m += v_mps_ * keep * std::cos(yaw_mid) * kDt_s;
+  pose_.y_m += v_mps_ * keep * std::sin(yaw_mid) * kDt_s;
   pose_.yaw_rad = std::remainder(pose_.yaw_rad + w * kDt_s, 2.0 * kPi);
 
   // Rear wheels: v ∓ ω·W/2 (right is the outer wheel in a left turn); motor = wheel × gear.
   const double half_w = 0.5 * cfg_.geometry.track_m;
   const double rev_per_m = cfg_.gear_ratio / (2.0 * kPi * cfg_.wheel_radius_m);
-  motor_rev_[1] += (v_mps_ + w * half_w) * rev_per_m * kDt_s;
-  motor_rev_[2] += (v_mps_ - w * half_w) * rev_per_m * kDt_s;
+  const double w_wheels = yaw_rate_radps();  // the wheels turn without the slip
+  motor_rev_[1] += (v_mps_ + w_wheels * half_w) * rev_per_m * kDt_s;
+  motor_rev_[2] += (v_mps_ - w_wheels * half_w) * rev_per_m * kDt_s;
 }
 
 void HunterEmulator::send_feedback() {
@@ -130,8 +140,8 @@ void HunterEmulator::send_feedback() {
   const std::uint64_t f = frame_;
   if (f % 20 == cfg_.fast_phase_frames % 20) {
     base::MotionState ms;
-    ms.v_mps = v_mps_;
-    ms.steer_inner_rad = steer_rad_;
+    ms.v_mps = v_mps_ * cfg_.odometry.speed_scale;
+    ms.steer_inner_rad = steer_rad_ + cfg_.odometry.steer_bias_rad;
     emit(base::encode_motion_state(ms));
     const double w = yaw_rate_radps();
     const double half_w = 0.5 * cfg_.geometry.track_m;

@@ -11,7 +11,11 @@
 //     not come back by itself (the supervisor must send 0x421 again);
 //   - sends 0x221 and 0x251-0x253 every 20 ms, 0x211 and 0x261-0x263 every 100 ms;
 //   - bicycle model at the rear-axle midpoint with speed, acceleration, steering-angle and
-//     steering-rate limits on the inner front wheel.
+//     steering-rate limits on the inner front wheel;
+//   - odometry error (OdometryError, off by default): the reported speed carries a scale error
+//     (tyre radius, wear), the reported steering a bias (an imperfect steering zero), and the
+//     body slips along its track (true travel = wheel travel x (1 - slip), slip a first-order
+//     random process), so dead reckoning from 0x221 drifts as on a real base.
 // Test hooks inject e-stop, fault bits, RC takeover, and silence the feedback.
 #include <cstddef>
 #include <cstdint>
@@ -20,9 +24,18 @@
 #include "firmware/base/hunter_codec.hpp"
 #include "firmware/core/can_frame.hpp"
 #include "firmware/core/fixed_vector.hpp"
+#include "firmware/loc/loc_rng.hpp"
 #include "firmware/nav/nav_types.hpp"
 
 namespace harmoni::sim {
+
+struct OdometryError {
+  double speed_scale = 1.0;     // reported speed / wheel speed
+  double steer_bias_rad = 0.0;  // reported inner angle - true inner angle
+  double slip_sigma = 0.0;      // stationary standard deviation of the slip fraction
+  double slip_time_constant_s = 0.5;
+  std::uint64_t seed = 1;
+};
 
 struct HunterEmulatorConfig {
   base::AckermannLimits geometry;  // wheelbase, track, inner-angle limit (0.576 rad)
@@ -41,6 +54,7 @@ struct HunterEmulatorConfig {
   double wheel_radius_m = 0.165;
   double gear_ratio = 30.0;
   double pulses_per_motor_rev = 4096.0;
+  OdometryError odometry;
 };
 
 using Pose2D = nav::Pose2;  // rear-axle midpoint, heading
@@ -49,7 +63,8 @@ class HunterEmulator {
  public:
   static constexpr std::size_t kMaxTxPerStep = 9;
 
-  explicit HunterEmulator(const HunterEmulatorConfig& cfg = HunterEmulatorConfig{}) : cfg_(cfg) {}
+  explicit HunterEmulator(const HunterEmulatorConfig& cfg = HunterEmulatorConfig{})
+      : cfg_(cfg), slip_rng_(cfg.odometry.seed) {}
 
   // One 1 ms frame: consumes `rx`, advances the plant, appends the frames it sends to `tx`
   // (those that do not fit are counted in tx_dropped()).
@@ -73,7 +88,7 @@ class HunterEmulator {
 
   // --- state ---
   const Pose2D& pose() const { return pose_; }
-  double speed_mps() const { return v_mps_; }
+  double speed_mps() const { return v_mps_; }  // the wheels' speed (the body slips: odometry)
   double steer_inner_rad() const { return steer_rad_; }
   double yaw_rate_radps() const;
   std::uint8_t control_mode() const { return mode_; }
@@ -113,6 +128,8 @@ class HunterEmulator {
   double v_mps_ = 0.0;
   double steer_rad_ = 0.0;
   Pose2D pose_;
+  loc::LocRng slip_rng_;
+  double slip_ = 0.0;      // fraction of the wheel travel lost this frame
   double motor_rev_[3]{};  // accumulated motor revolutions (steering, rear right, rear left)
   std::uint8_t count_ = 0;
   std::uint32_t ignored_ = 0;

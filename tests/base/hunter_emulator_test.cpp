@@ -176,6 +176,46 @@ TEST(HunterEmulator, FollowsTheBicycleModel) {
   EXPECT_GT(b.emu.pose().y_m, 0.0);  // positive steering turns left
 }
 
+// Odometry error: the 0x221 speed carries the scale, the steering the bias, and the body slips,
+// so integrating the feedback drifts from the true pose; without it the two agree.
+double reported_travel(Bench& b, const CanFrame& go, int frames, double& steer_reported) {
+  double travel = 0.0;
+  for (int i = 0; i < frames; ++i) {
+    for (const CanFrame& f :
+         b.step(i % 20 == 0 ? std::vector<CanFrame>{go} : std::vector<CanFrame>{})) {
+      base::HunterMessage m;
+      if (base::decode_frame(f, m) == base::DecodeStatus::kOk &&
+          m.kind == base::FrameKind::kMotionState) {
+        travel += m.motion.v_mps * 0.020;  // one 0x221 every 20 ms
+        steer_reported = m.motion.steer_inner_rad;
+      }
+    }
+  }
+  return travel;
+}
+
+TEST(HunterEmulator, OdometryErrorMakesTheFeedbackDriftFromTheTruePose) {
+  HunterEmulatorConfig c;
+  c.odometry.speed_scale = 1.03;
+  c.odometry.steer_bias_rad = 0.01;
+  c.odometry.slip_sigma = 0.02;
+  Bench b(c);
+  Bench exact;
+  b.enable();
+  exact.enable();
+  const CanFrame go = base::encode_motion_command({1.0, 0.0});
+  double steer_b = 0.0, steer_exact = 0.0;
+  const double travel_b = reported_travel(b, go, 10000, steer_b);
+  const double travel_exact = reported_travel(exact, go, 10000, steer_exact);
+  // Exact odometry: the feedback integrates to the true travel (to the 1 mm/s quantisation).
+  EXPECT_NEAR(travel_exact, exact.emu.pose().x_m, 0.02);
+  EXPECT_NEAR(steer_exact, 0.0, 1e-9);
+  // With the error: some 3 % more than the wheels travelled, and the body slips besides.
+  EXPECT_GT(travel_b - b.emu.pose().x_m, 0.2);
+  EXPECT_NEAR(steer_b, 0.01, 0.0015);
+  EXPECT_NEAR(b.emu.pose().yaw_rad, 0.0, 1e-9);  // the true wheels stay straight
+}
+
 TEST(HunterEmulator, EstopStopsTheBaseAndIsReported) {
   Bench b;
   b.enable();
