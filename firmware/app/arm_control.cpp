@@ -296,7 +296,9 @@ void Controller::update_navigation(const ArmKin& lra, CycleOutput& out) {
   (void)out;
   x_lra_m_ = lra.flange.p_m.x() - lra_home_.p_m.x();
   gamma_lra_rad_ = arm::flange_twist_rad(lra.flange.R, lra_home_.R);  // eq. 8
-  const bool stale = (fault_flags_ & (kFaultLraStateLost | kFaultFraStateLost)) != 0;
+  // A lost arm state or a lost localisation stops the base (the planner's pose is wrong).
+  const bool stale =
+      (fault_flags_ & (kFaultLraStateLost | kFaultFraStateLost | kFaultLocLost)) != 0;
   if (modes_.mode() != Mode::Nav || stale) {
     nav_cmd_ = modes::NavCommand{};
     return;

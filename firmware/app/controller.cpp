@@ -4,6 +4,7 @@
 
 #include "firmware/app/cycle_log.hpp"
 #include "firmware/arm/damped_pinv.hpp"
+#include "firmware/loc/loc_config.hpp"
 #include "firmware/modes/poses.hpp"
 #include "generated/panda_kinematics.hpp"
 
@@ -17,11 +18,12 @@ using modes::Mode;
 constexpr core::TaskSpec kTasks[] = {
     {"control", 1, 0, 300},
     {"base", 1, 0, 50},       // the supervisor counts its timeouts in frames; 0x111 every 20th
+    {"loc", 1, 0, 150},       // the particle filter, one fixed-work slice per frame
     {"nav_plan", 1, 0, 100},  // costmap, Dijkstra and DWA in fixed-work slices
     {"nav_cue", 10, 3, 50},   // eq. 9 at 100 Hz
     {"log", 1, 0, 50},
 };
-static_assert(sizeof(kTasks) / sizeof(kTasks[0]) == 5, "task table and Task enum disagree");
+static_assert(sizeof(kTasks) / sizeof(kTasks[0]) == 6, "task table and Task enum disagree");
 
 bool any_faster_than(const Joints& dq, double threshold) {
   for (double v : dq) {
@@ -52,7 +54,10 @@ const char* Controller::set_map(const nav::OccupancyGrid& map) {
   const char* err = planner_.configure(nav::nav_config_from_params(params_));
   if (err != nullptr) return err;
   nav_config_changes_ = params_.change_count();
+  err = loc_.configure(loc::loc_config_from_params(params_));
+  if (err != nullptr) return err;
   err = planner_.set_map(map);
+  if (err == nullptr) err = loc_.set_map(map);  // the likelihood field, computed once here
   if (err == nullptr) map_log_.set_map(map);
   return err;
 }
@@ -99,7 +104,11 @@ void Controller::step(const CycleInput& in, CycleOutput& out) {
   apply_params(in, out, log);
   if (config_changes_ != params_.change_count()) refresh_configs();
   track_arm_freshness(in, out);
-  if (in.has_base_pose) pose_ = in.base_pose;
+  if (in.has_base_pose) {
+    pose_ = in.base_pose;
+    // With the filter on, a fix is the initial pose (the lab's, or a re-localisation).
+    if (params_.get_bool(ParamId::kLocEnabled) && loc_.has_map()) loc_.set_initial_pose(pose_);
+  }
 
   exec_.run_frame([&](std::size_t task) {
     switch (task) {
@@ -108,6 +117,9 @@ void Controller::step(const CycleInput& in, CycleOutput& out) {
         break;
       case kTaskBase:
         run_base(in, out);
+        break;
+      case kTaskLoc:
+        run_loc(in, out);
         break;
       case kTaskNavPlan:
         run_nav_plan(in);
@@ -170,6 +182,8 @@ void Controller::refresh_configs() {
   nav_map_cfg_ = modes::nav_mapping_config_from_params(params_);
   cue_cfg_ = modes::haptic_cue_config_from_params(params_);
   ns_damping_ = arm::nullspace_damping_from_params(params_);
+  // A refused filter configuration keeps the previous one (the table's ranges make it rare).
+  if (loc_.has_map()) (void)loc_.configure(loc::loc_config_from_params(params_));
   drop_cfg_ = drop_config();
   config_changes_ = params_.change_count();
 }
@@ -203,12 +217,35 @@ void Controller::run_base(const CycleInput& in, CycleOutput& out) {
   if ((before & kFaultBaseStopped) != 0 && (fault_flags_ & kFaultBaseStopped) == 0) {
     notify(out, Notification::kBaseRunning);
   }
-  // Dead reckoning from the base's own feedback between localisation fixes.
+  if (loc_active()) {
+    loc_.on_odometry(st.measured.v_x_mps, st.measured.v_yaw_radps, core::kFramePeriod_s);
+    return;
+  }
+  // Without the filter: dead reckoning from the base's own feedback between pose fixes.
   if (!in.has_base_pose) {
     const double dt = core::kFramePeriod_s;
     pose_.x_m += st.measured.v_x_mps * std::cos(pose_.yaw_rad) * dt;
     pose_.y_m += st.measured.v_x_mps * std::sin(pose_.yaw_rad) * dt;
     pose_.yaw_rad = modes::wrap_angle(pose_.yaw_rad + st.measured.v_yaw_radps * dt);
+  }
+}
+
+bool Controller::loc_active() const {
+  return params_.get_bool(ParamId::kLocEnabled) && loc_.has_map() && loc_.initialised();
+}
+
+void Controller::run_loc(const CycleInput& in, CycleOutput& out) {
+  if (!loc_active()) return;
+  if (in.has_scan) loc_.on_scan(in.scan.range_m);
+  (void)loc_.step_slice();
+  pose_ = loc_.pose();
+  const bool was_lost = (fault_flags_ & kFaultLocLost) != 0;
+  if (loc_.lost() && !was_lost) {
+    fault_flags_ |= kFaultLocLost;
+    notify(out, Notification::kLocLost);
+  } else if (!loc_.lost() && was_lost) {
+    fault_flags_ &= ~kFaultLocLost;
+    notify(out, Notification::kLocRecovered);
   }
 }
 

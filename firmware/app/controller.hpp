@@ -15,6 +15,7 @@
 #include "firmware/core/executive.hpp"
 #include "firmware/core/log_format.hpp"
 #include "firmware/core/params.hpp"
+#include "firmware/loc/particle_filter.hpp"
 #include "firmware/modes/haptic_cue.hpp"
 #include "firmware/modes/mode_machine.hpp"
 #include "firmware/modes/nav_mapping.hpp"
@@ -51,11 +52,13 @@ class Controller {
   const base::DecodeCounters& base_rx_counters() const { return base_.rx_counters(); }
   const nav::NavPlanner& planner() const { return planner_; }
   const MapLog& map_log() const { return map_log_; }
+  const loc::ParticleFilter& localisation() const { return loc_; }
 
  private:
   enum Task : std::size_t {
     kTaskControl = 0,
     kTaskBase,
+    kTaskLoc,
     kTaskNavPlan,
     kTaskNavCue,
     kTaskLog,
@@ -71,6 +74,8 @@ class Controller {
   void track_arm_freshness(const CycleInput& in, CycleOutput& out);
   void run_control(const CycleInput& in, CycleOutput& out, core::LogRecordWriter& log);
   void run_base(const CycleInput& in, CycleOutput& out);
+  void run_loc(const CycleInput& in, CycleOutput& out);
+  bool loc_active() const;
   void run_nav_plan(const CycleInput& in);
   void run_nav_cue(CycleOutput& out);
   void run_log(const CycleInput& in, CycleOutput& out, core::LogRecordWriter& log);
@@ -112,6 +117,7 @@ class Controller {
 
   base::BaseSupervisor base_;
   nav::NavPlanner planner_;
+  loc::ParticleFilter loc_;   // the base pose in the planner's map (loc.enabled)
   ObstacleLog obstacle_log_;  // the costmap's lidar layer, a pass every kObstaclePassFrames
   MapLog map_log_;  // the map and goal as given, written into the log after set_map/set_goal
   std::uint32_t nav_config_changes_ = ~0u;

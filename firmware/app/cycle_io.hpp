@@ -61,6 +61,8 @@ struct CycleInput {
   LidarScan scan;
   bool has_marker = false;
   MarkerDetection marker;
+  // A pose fix. With loc.enabled and a map: the initial pose (the particle filter restarts
+  // around it, as amcl's /initialpose); otherwise the pose itself, dead-reckoned until the next.
   bool has_base_pose = false;
   BasePose base_pose;
   std::uint8_t keys = 0;
@@ -90,6 +92,8 @@ enum class Notification : std::uint8_t {
   kGripperOpen,
   kBaseStopped,  // the haptic stop cue: the base supervisor stopped the base
   kBaseRunning,
+  kLocLost,       // the particle filter no longer explains the scans: the base is stopped
+  kLocRecovered,  // it explains them again
 };
 
 // A short text for a notification ("arm state lost"); nullptr for a value outside the enum.
@@ -130,6 +134,7 @@ enum FaultFlag : std::uint32_t {
   kFaultLraTorqueNonFinite = 1u << 2,
   kFaultFraTorqueNonFinite = 1u << 3,
   kFaultBaseStopped = 1u << 4,  // the base supervisor latched a stop (see its stop reasons)
+  kFaultLocLost = 1u << 5,      // localisation lost (loc.lost_updates bad updates): base stopped
 };
 // The name of one fault bit ("LRA state lost"); nullptr for a bit no FaultFlag defines.
 const char* fault_flag_name(std::uint32_t bit);

@@ -313,6 +313,10 @@ const char* notification_name(Notification n) {
       return "base stopped (haptic stop cue)";
     case Notification::kBaseRunning:
       return "base running again";
+    case Notification::kLocLost:
+      return "localisation lost: base stopped";
+    case Notification::kLocRecovered:
+      return "localisation recovered";
   }
   return nullptr;
 }
@@ -329,6 +333,8 @@ const char* fault_flag_name(std::uint32_t bit) {
       return "FRA torque not finite";
     case kFaultBaseStopped:
       return "base stopped";
+    case kFaultLocLost:
+      return "localisation lost";
     default:
       return nullptr;
   }

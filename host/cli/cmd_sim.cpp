@@ -26,6 +26,7 @@ constexpr const char* kDescription =
     "              [--log FILE] [--trace FILE] [--base-can IFACE] [--json] [--quiet]\n"
     "              [--link ADDR:PORT [--link-public] [--key FILE]] [--params FILE] [--linger S]\n"
     "              [--realtime|--fast] [--max-time S] [--robot FILE]\n"
+    "              [--ground-truth-pose] [--initial-pose-error M] [--exact-odometry]\n"
     "  harmoni sim [--scenario NAME|FILE] --write-map FILE.yaml\n";
 
 constexpr const char* kFooter =
@@ -52,6 +53,12 @@ void print_summary(const hal::SimSummary& s, const hal::SimOptions& o, bool json
     j["worst_frame_us"] = rounded(s.worst_frame_us, 1);
     j["late_wakeups"] = s.late_wakeups;
     j["overruns"] = s.overruns;
+    j["loc_err_mean_m"] = rounded(s.loc_err_mean_m, 4);
+    j["loc_err_p95_m"] = rounded(s.loc_err_p95_m, 4);
+    j["loc_err_max_m"] = rounded(s.loc_err_max_m, 4);
+    j["loc_heading_err_mean_deg"] = rounded(s.loc_heading_err_mean_deg, 3);
+    j["loc_lost"] = s.loc_lost;
+    j["pose_source"] = o.ground_truth_pose ? "ground truth" : "particle filter";
     j["scenario"] = o.scenario.name;
     j["condition"] = hal::condition_name(o.condition);
     j["seed"] = o.seed;
@@ -75,6 +82,11 @@ void print_summary(const hal::SimSummary& s, const hal::SimOptions& o, bool json
   std::printf("  frames               %" PRIu64 " (%.1f s), real-time factor %.2f\n", s.frames,
               static_cast<double>(s.frames) / 1000.0, s.realtime_factor);
   std::printf("  worst frame compute  %.1f us\n", s.worst_frame_us);
+  std::printf(
+      "  localisation (%s)  error mean %.3f m, p95 %.3f m, max %.3f m, heading %.2f deg,"
+      " lost %u\n",
+      o.ground_truth_pose ? "ground truth" : "particle filter", s.loc_err_mean_m, s.loc_err_p95_m,
+      s.loc_err_max_m, s.loc_heading_err_mean_deg, s.loc_lost);
   if (o.realtime || !o.base_can.empty()) {
     std::printf("  paced at real time   late frames %" PRIu64 ", task overruns %" PRIu64 "\n",
                 s.late_wakeups, s.overruns);
@@ -151,6 +163,26 @@ int cmd_sim(int argc, char** argv) {
       app.add_flag("--realtime", "pace the loop to the wall clock (1 kHz), as on the target");
   CLI::Option* fast = app.add_flag("--fast", "as fast as it goes, even with --link");
   realtime->excludes(fast);
+  app.add_flag("--ground-truth-pose", opt.ground_truth_pose,
+               "feed the core the simulator's true base pose every 100 ms instead of its own "
+               "particle filter (to compare against)");
+  app.add_option_function<std::string>(
+         "--initial-pose-error",
+         [&opt](const std::string& v) {
+           double m = 0.0;
+           if (!hal::cli::parse_real(v, m) || m < 0.0 || m > 5.0) {
+             throw hal::cli::BadValue("--initial-pose-error needs metres between 0 and 5, got '" +
+                                      v + "'");
+           }
+           opt.initial_pose_error_m = m;
+         },
+         "give the core an initial pose this far to the left of the true start (a kidnapped "
+         "start: the filter recovers or says it is lost)")
+      ->type_name("M");
+  app.add_flag_function(
+      "--exact-odometry", [&opt](std::int64_t) { opt.odometry_error = false; },
+      "no odometry error in the emulated Hunter (by default scale, steering bias and slip are "
+      "drawn from the seed)");
   app.add_flag("--json", json, "print the summary as one JSON object");
   app.add_flag("--quiet", quiet, "no progress lines");
   if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;

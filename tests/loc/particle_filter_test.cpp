@@ -162,6 +162,21 @@ TEST(ParticleFilter, SameSeedSameBitsOtherSeedOtherParticles) {
   EXPECT_TRUE(differs);
 }
 
+// The same drive gives the same particle bits on every target: this hash was computed natively
+// (x86-64) and the aarch64 build (under qemu-user) must reproduce it. A change of the filter's
+// arithmetic changes it on purpose; update it then, in the commit that says why.
+TEST(ParticleFilter, ParticleBitsMatchThePinnedHashOnEveryTarget) {
+  auto pf = make_filter(3);
+  (void)drive(*pf, {}, 4000, kStart, kStart);
+  std::uint64_t h = 1469598103934665603ull;  // FNV-1a
+  for (std::size_t i = 0; i < pf->particle_count(); ++i) {
+    unsigned char bytes[sizeof(Particle)];
+    std::memcpy(bytes, &pf->particle(i), sizeof bytes);
+    for (unsigned char b : bytes) h = (h ^ b) * 1099511628211ull;
+  }
+  EXPECT_EQ(h, 12405576254612121974ull) << h;
+}
+
 TEST(ParticleFilter, EveryUpdateIsTheSameFixedSlices) {
   // Two scans with the same number of returns, from very different places: the same sequence
   // of slice work, each within max_slice_work(), the same number of frames per update.

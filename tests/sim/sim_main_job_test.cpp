@@ -49,6 +49,39 @@ TEST(SimMainJob, PaperScenarioCompletesTheWholeTask) {
   EXPECT_GT(s.plan_dev_mae_m, 0.0);
   EXPECT_LT(s.plan_dev_max_m, 1.0);
   EXPECT_GE(s.plan_dev_max_m, s.plan_dev_mae_m);
+  // No ground truth reaches the core after the initial pose: its particle filter keeps the
+  // estimate within the goal (issue 14) against odometry that drifts.
+  EXPECT_GT(s.loc_err_mean_m, 0.0);
+  EXPECT_LE(s.loc_err_mean_m, 0.05);
+  EXPECT_LE(s.loc_heading_err_mean_deg, 2.0);
+  EXPECT_GE(s.loc_err_p95_m, s.loc_err_mean_m);
+  EXPECT_GE(s.loc_err_max_m, s.loc_err_p95_m);
+  EXPECT_EQ(s.loc_lost, 0u);
+}
+
+// --ground-truth-pose: the old fix every 100 ms, the filter off, to compare against.
+TEST(SimMainJob, GroundTruthPoseRunFollowsTheFixes) {
+  SimOptions o;
+  o.scenario = paper_scenario();
+  o.ground_truth_pose = true;
+  const SimSummary s = run_sim(o);
+  EXPECT_TRUE(s.completed) << s.outcome;
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_LT(s.loc_err_max_m, 0.01);  // dead reckoning over 100 ms between fixes
+  EXPECT_EQ(s.loc_lost, 0u);
+}
+
+// A kidnapped start: the initial pose 1 m off. The core says it is lost (and stops the base)
+// rather than drive on a wrong pose.
+TEST(SimMainJob, KidnappedStartIsReportedLost) {
+  SimOptions o;
+  o.scenario = paper_scenario();
+  o.scenario.time_limit_s = 20.0;
+  o.initial_pose_error_m = 1.0;
+  const SimSummary s = run_sim(o);
+  EXPECT_GE(s.loc_lost, 1u);
+  EXPECT_EQ(s.collisions, 0u);
+  EXPECT_GT(s.min_obstacle_dist_m, 0.0);
 }
 
 // Every condition, several seeds: the task completes without a single collision.
@@ -60,6 +93,8 @@ TEST(SimMainJob, EveryConditionCompletesForSeveralSeedsWithoutCollisions) {
       EXPECT_TRUE(s.completed) << condition_name(c) << " seed " << seed << ": " << s.outcome;
       EXPECT_EQ(s.collisions, 0u) << condition_name(c) << " seed " << seed;
       EXPECT_GT(s.min_obstacle_dist_m, 0.0) << condition_name(c) << " seed " << seed;
+      EXPECT_LE(s.loc_err_mean_m, 0.05) << condition_name(c) << " seed " << seed;
+      EXPECT_EQ(s.loc_lost, 0u) << condition_name(c) << " seed " << seed;
     }
   }
 }

@@ -45,6 +45,24 @@ sim::SceneConfig scene_for(const Scenario& sc, const RobotDescription& robot) {
 
 namespace {
 
+// The localisation figures: mean, 95th percentile and largest position error, mean heading error.
+void summarise_localisation(const SimMetrics& m, SimSummary& sum) {
+  sum.loc_lost = m.loc_lost;
+  if (m.loc_err_m.empty()) return;
+  std::vector<double> e = m.loc_err_m;
+  double total = 0.0;
+  for (double v : e) total += v;
+  sum.loc_err_mean_m = total / static_cast<double>(e.size());
+  std::sort(e.begin(), e.end());
+  sum.loc_err_max_m = e.back();
+  const auto k = static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(e.size()))) - 1;
+  sum.loc_err_p95_m = e[std::min(k, e.size() - 1)];
+  double heading = 0.0;
+  for (double v : m.loc_heading_err_rad) heading += v;
+  sum.loc_heading_err_mean_deg =
+      heading / static_cast<double>(m.loc_heading_err_rad.size()) * 180.0 / 3.14159265358979323846;
+}
+
 double segment_distance(const TrackPoint& a, const TrackPoint& b, double x, double y) {
   const double dx = b.x_m - a.x_m, dy = b.y_m - a.y_m;
   const double len2 = dx * dx + dy * dy;
@@ -148,6 +166,7 @@ SimSummary run_sim(const SimOptions& opt) {
   sum.realtime_factor = r.wall_s > 0 ? (static_cast<double>(r.frames) / 1000.0) / r.wall_s : 0.0;
   sum.worst_frame_us = r.worst_step_us;
   sum.distractions = world->distractions();
+  summarise_localisation(m, sum);
   const std::string mode = modes::mode_name(ctl->mode());
   if (world->finished()) {
     sum.outcome = world->outcome();

@@ -42,6 +42,15 @@ struct SimOptions {
   bool realtime = false;       // pace frames to the wall clock (always with base_can)
   double linger_s = 0.0;       // after the run, keep answering the link this long
   std::function<bool()> stop;  // polled every frame: true ends the run (SIGINT, SIGTERM)
+  // The simulator's ground-truth pose fix every 100 ms instead of the core's particle filter
+  // (loc.enabled = 0 at frame 0), to compare against.
+  bool ground_truth_pose = false;
+  // The initial pose the core is given is this far off the true start, to the base's left
+  // (a kidnapped start: the filter recovers or says it is lost).
+  double initial_pose_error_m = 0.0;
+  // The emulated Hunter's odometry error (scale, steering bias, slip) is drawn from the seed;
+  // false: exact odometry.
+  bool odometry_error = true;
 };
 
 struct SimSummary {
@@ -70,6 +79,12 @@ struct SimSummary {
   std::uint64_t late_wakeups = 0;  // paced runs: frames started more than 2 ms late
   std::uint64_t overruns = 0;      // paced runs: executive task-budget overruns
   std::string link_counters;       // the host link's counters line, if it ran
+  // The core's pose estimate against the true base pose, every 10 ms over the run.
+  double loc_err_mean_m = 0.0;
+  double loc_err_p95_m = 0.0;
+  double loc_err_max_m = 0.0;
+  double loc_heading_err_mean_deg = 0.0;
+  std::uint32_t loc_lost = 0;  // "localisation lost" notifications
 };
 
 SimSummary run_sim(const SimOptions& opt);

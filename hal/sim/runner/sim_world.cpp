@@ -23,9 +23,18 @@ constexpr std::uint32_t kScanEveryFrames = 143;   // ~7 Hz
 constexpr std::uint32_t kMarkerEveryFrames = 33;  // ~30 Hz
 constexpr std::uint32_t kPoseEveryFrames = 100;   // localisation at 10 Hz
 
-sim::HunterEmulatorConfig emulator_config(const RobotDescription& robot) {
+sim::HunterEmulatorConfig emulator_config(const SimOptions& opt) {
   sim::HunterEmulatorConfig c;
-  c.geometry = hunter_geometry(robot);
+  c.geometry = hunter_geometry(opt.robot);
+  if (opt.odometry_error) {
+    // A base's odometry per seed: speed scale within about +-2 % (tyre radius, load), an
+    // inner-wheel steering zero off by about 0.01 rad, 2 % slip along the track.
+    loc::LocRng r(opt.seed * 2654435761u + 99u);
+    c.odometry.speed_scale = 1.0 + r.gaussian(0.01);
+    c.odometry.steer_bias_rad = r.gaussian(0.006);
+    c.odometry.slip_sigma = 0.02;
+    c.odometry.seed = opt.seed * 40503u + 7u;
+  }
   return c;
 }
 
@@ -42,7 +51,7 @@ SimWorld::SimWorld(const SimOptions& opt)
       sc_(opt.scenario),
       plant_(std::make_unique<sim::ArmPlant>()),
       grid_(std::make_shared<nav::OccupancyGrid>()),
-      emu_(emulator_config(opt.robot)),
+      emu_(emulator_config(opt)),
       op_(opt.scenario, operator_config(opt), opt.seed),
       rng_(opt.seed * 7919u + 17u),
       lidar_(lidar_model(opt.robot)),
@@ -113,17 +122,29 @@ bool SimWorld::read(std::uint64_t f, app::CycleInput& ci) {
     }
     ci.has_marker = simulate_marker(sc_, camera_, p, R, rng_, ci.marker);
   }
-  // Localisation: ground truth from the emulator every 100 ms. With a real bus the world knows
-  // only where the base started (as a lab sets the initial pose); the core dead-reckons from
-  // there on its own 0x221 feedback.
-  if (bus_ ? f == 0 : f % kPoseEveryFrames == 0) {
+  // The initial pose: the scenario's start, as a lab gives it (off by initial_pose_error_m to
+  // the left for a kidnapped start); the core's particle filter localises from there. With
+  // ground_truth_pose: the emulator's pose every 100 ms instead, the filter off. With a real
+  // bus the world knows only where the base started; the core dead-reckons or localises.
+  const bool gt = opt_.ground_truth_pose && !bus_;
+  if (f == 0 || (gt && f % kPoseEveryFrames == 0)) {
     ci.has_base_pose = true;
     ci.base_pose = app::BasePose{bp.x_m, bp.y_m, bp.yaw_rad};
+    if (f == 0 && !gt) {
+      ci.base_pose.x_m -= std::sin(bp.yaw_rad) * opt_.initial_pose_error_m;
+      ci.base_pose.y_m += std::cos(bp.yaw_rad) * opt_.initial_pose_error_m;
+    }
   }
-  if (f == 0 && opt_.condition == SimCondition::kNoHaptic) {
+  if (f == 0 && (opt_.condition == SimCondition::kNoHaptic || opt_.ground_truth_pose)) {
     ci.params.commit_id = 1;
-    ci.params.items.push_back(
-        {static_cast<std::uint16_t>(core::ParamId::kHapticEnabled), {core::ParamType::Bool, 0.0}});
+    if (opt_.condition == SimCondition::kNoHaptic) {
+      ci.params.items.push_back({static_cast<std::uint16_t>(core::ParamId::kHapticEnabled),
+                                 {core::ParamType::Bool, 0.0}});
+    }
+    if (opt_.ground_truth_pose) {
+      ci.params.items.push_back(
+          {static_cast<std::uint16_t>(core::ParamId::kLocEnabled), {core::ParamType::Bool, 0.0}});
+    }
   }
 
   // The operator sees the robots (cameras, the leader in the hand) and acts.
@@ -202,8 +223,16 @@ void SimWorld::measure(std::uint64_t f, const app::CycleOutput& out, const app::
     }
   }
   base_touching_ = touching;
+  for (const app::Notification n : out.notifications) {
+    if (n == app::Notification::kLocLost) ++m_.loc_lost;
+  }
   if (f % 10 != 0) return;
   const app::Telemetry& t = out.telemetry;
+  if (!bus_) {  // with a real bus the world has no truth of its own
+    m_.loc_err_m.push_back(std::hypot(t.base.x_m - nb.x_m, t.base.y_m - nb.y_m));
+    m_.loc_heading_err_rad.push_back(
+        std::fabs(std::remainder(t.base.yaw_rad - nb.yaw_rad, 2.0 * kPi)));
+  }
   const bool nav_ref = t.ref_valid && m == Mode::Nav;
   ref_history_.emplace_back(nav_ref, t.ref);
   if (nav_ref) m_.ref_track.push_back({f / 10, t.ref.x_m, t.ref.y_m});

@@ -3,8 +3,9 @@
 // Hunter on the CAN frames the core sends (the in-process emulator, or a real bus), a ray-cast
 // lidar, the eye-in-hand camera and the operator model. It talks to the core only through what a
 // robot delivers: arm states, CAN frames, scans, marker detections and keys. It never decodes a
-// CAN frame beside the core. Still ground truth until the localisation issue: the base pose fix
-// (every 100 ms from the emulator's pose; with a real bus, once at the start pose) and the marker
+// CAN frame beside the core. The base pose reaches the core once, as the initial pose at the
+// scenario's start (the lab's); the core localises itself from then on (firmware/loc). Ground
+// truth only with SimOptions::ground_truth_pose (a fix every 100 ms) and in the marker
 // detection (a frustum test, not an image).
 #include <cstdint>
 #include <deque>
@@ -45,6 +46,9 @@ struct SimMetrics {
   double min_clear_m = 1e9;
   std::uint64_t base_collisions = 0;
   std::uint32_t mode_changes = 0;
+  std::vector<double> loc_err_m;  // |estimate - truth| every 10 ms
+  std::vector<double> loc_heading_err_rad;
+  std::uint32_t loc_lost = 0;
 };
 
 class SimWorld : public World {
