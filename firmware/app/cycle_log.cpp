@@ -313,6 +313,10 @@ const char* notification_name(Notification n) {
       return "base stopped (haptic stop cue)";
     case Notification::kBaseRunning:
       return "base running again";
+    case Notification::kLocLost:
+      return "localisation lost: base stopped";
+    case Notification::kLocRecovered:
+      return "localisation recovered";
   }
   return nullptr;
 }
@@ -331,6 +335,8 @@ const char* fault_flag_name(std::uint32_t bit) {
       return "base stopped";
     case kFaultScanStale:
       return "lidar scan stale";
+    case kFaultLocLost:
+      return "localisation lost";
     default:
       return nullptr;
   }
