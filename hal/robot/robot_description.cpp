@@ -25,9 +25,9 @@ RobotDescription make_builtin() {
   r.base = {0.650, 0.605, 0.461, 0.576, 0.98, 0.75, 0.21};
   r.lidar = {0.25, 0.0, 0.30, 0.0};
   r.fra = {0.62, -0.25, 0.35};
-  r.camera = {0.05, 0.0, 0.0, 920.0, 920.0, 640.0, 360.0, 1280, 720};
+  r.camera = {0.05, 0.0, 0.0, 920.0, 920.0, 640.0, 360.0, 1280, 720, ""};
   r.bin = {0.422, 0.33};
-  r.marker = {7, 0.03};
+  r.marker = {7, 0.03, "DICT_4X4_50"};
   // Franka's examples' collision thresholds (lower = upper: contact and reflex at once).
   r.franka.cutoff_hz = 100.0;
   r.franka.lower_torque_Nm = {20.0, 20.0, 18.0, 18.0, 16.0, 14.0, 12.0};
@@ -96,6 +96,10 @@ bool is_interface(const std::string& s) {
 
 bool is_device(const std::string& s) { return s.size() > 5 && s.compare(0, 5, "/dev/") == 0; }
 
+bool is_path_or_empty(const std::string& s) {
+  return s.size() < 4096 && s.find('\0') == std::string::npos;
+}
+
 template <std::size_t N>
 bool lower_le_upper(const std::array<double, N>& lower, const std::array<double, N>& upper) {
   for (std::size_t i = 0; i < N; ++i) {
@@ -136,13 +140,17 @@ class Reader {
       }
       case K::kIpv4:
       case K::kInterface:
-      case K::kDevicePath: {
+      case K::kDevicePath:
+      case K::kFilePath:
+      case K::kDictionary: {
         const auto* s = n->as_string();
         if (s == nullptr) return fail(line, bad);
         const std::string& v = s->get();
-        const bool ok = f.kind == K::kIpv4        ? is_ipv4(v)
-                        : f.kind == K::kInterface ? is_interface(v)
-                                                  : is_device(v);
+        const bool ok = f.kind == K::kIpv4         ? is_ipv4(v)
+                        : f.kind == K::kInterface  ? is_interface(v)
+                        : f.kind == K::kFilePath   ? is_path_or_empty(v)
+                        : f.kind == K::kDictionary ? aruco_dictionary_index(v) >= 0
+                                                   : is_device(v);
         if (!ok) return fail(line, bad);
         *f.text(r) = v;
         return true;
@@ -203,6 +211,9 @@ double RobotDescription::min_turn_radius_m() const {
 }
 double RobotDescription::footprint_center_offset_m() const {
   return base.footprint_length_m / 2 - base.footprint_rear_m;
+}
+int RobotDescription::Marker::dictionary_index() const {
+  return aruco_dictionary_index(dictionary);
 }
 double RobotDescription::camera_hfov_rad() const {
   return 2.0 * std::atan(camera.width_px / (2.0 * camera.fx_px));
@@ -278,12 +289,18 @@ RobotLoad parse_robot(const std::string& text, const std::string& source) {
   // Facts that only make sense together.
   const RobotDescription& r = out.robot;
   const char* cross = nullptr;
+  std::string id_cross;
   if (r.base.footprint_rear_m >= r.base.footprint_length_m) {
     cross =
         "base.footprint_rear_m must be less than base.footprint_length_m (the footprint "
         "would lie wholly behind the rear axle)";
   } else if (r.camera.cx_px > r.camera.width_px || r.camera.cy_px > r.camera.height_px) {
     cross = "camera.cx_px and camera.cy_px must lie inside the image (width_px x height_px)";
+  } else if (r.marker.id >= aruco_dictionary_ids(r.marker.dictionary_index())) {
+    id_cross = "marker.id " + std::to_string(r.marker.id) + " is not in " + r.marker.dictionary +
+               " (ids 0 to " +
+               std::to_string(aruco_dictionary_ids(r.marker.dictionary_index()) - 1) + ")";
+    cross = id_cross.c_str();
   } else if (!lower_le_upper(r.franka.lower_torque_Nm, r.franka.upper_torque_Nm)) {
     cross =
         "franka.lower_torque_Nm must not exceed franka.upper_torque_Nm for any joint (the "
@@ -330,6 +347,8 @@ std::vector<std::string> robot_differences(const RobotDescription& a, const Robo
       case K::kIpv4:
       case K::kInterface:
       case K::kDevicePath:
+      case K::kFilePath:
+      case K::kDictionary:
         same = *f.text(x) == *f.text(y);
         break;
       case K::kDeviceList:

@@ -34,13 +34,19 @@ struct RobotDescription {
     double x_m = 0.0, y_m = 0.0, z_m = 0.0;
     double fx_px = 0.0, fy_px = 0.0, cx_px = 0.0, cy_px = 0.0;
     int width_px = 0, height_px = 0;
+    // OpenCV calibration YAML (hal/vision/camera_calibration.hpp) for the real camera; relative
+    // to the working directory. "" = the intrinsics above with no distortion (the simulated
+    // camera, and a real one not yet calibrated).
+    std::string calibration_file;
   } camera;
   struct Bin {  // the bin's centre on the base deck
     double x_m = 0.0, y_m = 0.0;
   } bin;
   struct Marker {  // the ArUco marker the robot looks for
     int id = 0;
-    double size_m = 0.0;
+    double size_m = 0.0;           // the black square's side
+    std::string dictionary;        // an OpenCV predefined dictionary's name, "DICT_4X4_50"
+    int dictionary_index() const;  // its PREDEFINED_DICTIONARY_NAME value; -1 if unknown
   } marker;
   struct Franka {            // what the FCI adapter (hal/franka) sets on both arms
     double cutoff_hz = 0.0;  // libfranka's low-pass filter on the commanded torques

@@ -38,10 +38,12 @@ const RobotField kFields[] = {
     {"camera", "cy_px", K::kNumber, 0, 0.0, 20000.0, "px", [](RobotDescription& r) { return &r.camera.cy_px; }, nullptr, nullptr, nullptr},
     {"camera", "width_px", K::kInteger, 0, 1, 20000, "px", nullptr, [](RobotDescription& r) { return &r.camera.width_px; }, nullptr, nullptr},
     {"camera", "height_px", K::kInteger, 0, 1, 20000, "px", nullptr, [](RobotDescription& r) { return &r.camera.height_px; }, nullptr, nullptr},
+    {"camera", "calibration_file", K::kFilePath, 0, 0, 0, "", nullptr, nullptr, [](RobotDescription& r) { return &r.camera.calibration_file; }, nullptr},
     {"bin", "x_m", K::kNumber, 0, -1.0, 1.5, "m", [](RobotDescription& r) { return &r.bin.x_m; }, nullptr, nullptr, nullptr},
     {"bin", "y_m", K::kNumber, 0, -1.0, 1.0, "m", [](RobotDescription& r) { return &r.bin.y_m; }, nullptr, nullptr, nullptr},
     {"marker", "id", K::kInteger, P(ParamId::kModesMarkerId), 0, 0, "", nullptr, [](RobotDescription& r) { return &r.marker.id; }, nullptr, nullptr},
     {"marker", "size_m", K::kNumber, 0, 0.005, 1.0, "m", [](RobotDescription& r) { return &r.marker.size_m; }, nullptr, nullptr, nullptr},
+    {"marker", "dictionary", K::kDictionary, 0, 0, 0, "", nullptr, nullptr, [](RobotDescription& r) { return &r.marker.dictionary; }, nullptr},
     {"franka", "cutoff_hz", K::kNumber, 0, 10.0, 1000.0, "Hz", [](RobotDescription& r) { return &r.franka.cutoff_hz; }, nullptr, nullptr, nullptr},
     {"franka", "lower_torque_Nm", K::kJoints, 0, 1.0, 200.0, "Nm", [](RobotDescription& r) { return r.franka.lower_torque_Nm.data(); }, nullptr, nullptr, nullptr},
     {"franka", "upper_torque_Nm", K::kJoints, 0, 1.0, 200.0, "Nm", [](RobotDescription& r) { return r.franka.upper_torque_Nm.data(); }, nullptr, nullptr, nullptr},
@@ -62,6 +64,17 @@ const RobotField kFields[] = {
 };
 // clang-format on
 
+const char* const kDictionaries[] = {
+    "DICT_4X4_50",         "DICT_4X4_100",       "DICT_4X4_250",       "DICT_4X4_1000",
+    "DICT_5X5_50",         "DICT_5X5_100",       "DICT_5X5_250",       "DICT_5X5_1000",
+    "DICT_6X6_50",         "DICT_6X6_100",       "DICT_6X6_250",       "DICT_6X6_1000",
+    "DICT_7X7_50",         "DICT_7X7_100",       "DICT_7X7_250",       "DICT_7X7_1000",
+    "DICT_ARUCO_ORIGINAL", "DICT_APRILTAG_16h5", "DICT_APRILTAG_25h9", "DICT_APRILTAG_36h10",
+    "DICT_APRILTAG_36h11"};
+// How many ids each holds (../shared/reference/aruco-opencv46.md §4).
+const int kDictionaryIds[] = {50,   100, 250, 1000, 50,   100,  250, 1000, 50,   100, 250,
+                              1000, 50,  100, 250,  1000, 1024, 30,  35,   2320, 587};
+
 // "1.5", "-1.0", "0.05": a number with at least one decimal, so a range reads as metres.
 std::string decimal(double v) {
   char b[32];
@@ -72,6 +85,26 @@ std::string decimal(double v) {
 }
 
 }  // namespace
+
+const char* const* aruco_dictionary_names(std::size_t& count) {
+  count = sizeof kDictionaries / sizeof kDictionaries[0];
+  return kDictionaries;
+}
+
+int aruco_dictionary_index(const std::string& name) {
+  std::size_t n = 0;
+  const char* const* names = aruco_dictionary_names(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    if (name == names[i]) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+int aruco_dictionary_ids(int index) {
+  return index >= 0 && index < static_cast<int>(sizeof kDictionaryIds / sizeof kDictionaryIds[0])
+             ? kDictionaryIds[index]
+             : 0;
+}
 
 const RobotField* robot_fields(std::size_t& count) {
   count = sizeof kFields / sizeof kFields[0];
@@ -117,6 +150,12 @@ std::string robot_field_expectation(const RobotField& f) {
     case K::kCartesian:
       return "expected an array of 6 numbers (x y z R P Y), each in [" + decimal(lo) + ", " +
              decimal(hi) + "]" + unit;
+    case K::kFilePath:
+      return "expected a file path as a string, or \"\" for none";
+    case K::kDictionary:
+      return "expected an OpenCV predefined ArUco dictionary such as \"DICT_4X4_50\" "
+             "(DICT_4X4_50 ... DICT_7X7_1000, DICT_ARUCO_ORIGINAL, DICT_APRILTAG_16h5 ... "
+             "DICT_APRILTAG_36h11)";
   }
   return "?";
 }

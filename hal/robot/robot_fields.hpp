@@ -20,7 +20,15 @@ enum class RobotFieldKind : std::uint8_t {
   kDeviceList,  // an array of 1 to 4 such paths
   kJoints,      // an array of 7 numbers (joints 1 to 7), each finite and in [min, max]
   kCartesian,   // an array of 6 numbers (x y z R P Y), each finite and in [min, max]
+  kFilePath,    // a string holding a file path, or "" for none
+  kDictionary,  // a string naming an OpenCV predefined ArUco dictionary ("DICT_4X4_50")
 };
+
+// The OpenCV predefined ArUco dictionaries by name, in PREDEFINED_DICTIONARY_NAME order (the
+// index is the enum's value; OpenCV 4.6 and later agree on it).
+const char* const* aruco_dictionary_names(std::size_t& count);
+int aruco_dictionary_index(const std::string& name);  // -1 when it names none
+int aruco_dictionary_ids(int index);                  // ids 0 .. this - 1; 0 when unknown
 
 struct RobotField {
   const char* section;
@@ -31,9 +39,10 @@ struct RobotField {
   std::uint16_t param_id;
   double min, max;
   const char* unit;
-  double* (*number)(RobotDescription&);                  // kNumber; an array kind's first
-  int* (*integer)(RobotDescription&);                    // kInteger
-  std::string* (*text)(RobotDescription&);               // kIpv4, kInterface, kDevicePath
+  double* (*number)(RobotDescription&);  // kNumber; an array kind's first
+  int* (*integer)(RobotDescription&);    // kInteger
+  std::string* (*text)(
+      RobotDescription&);  // kIpv4, kInterface, kDevicePath, kFilePath, kDictionary
   std::vector<std::string>* (*list)(RobotDescription&);  // kDeviceList
 };
 

@@ -167,6 +167,37 @@ TEST(RobotFile, FactsThatOnlyMakeSenseTogether) {
       << r.error;
 }
 
+TEST(RobotFile, MarkerDictionaryAndCalibrationFile) {
+  EXPECT_EQ(builtin_robot().marker.dictionary_index(), 0);  // DICT_4X4_50
+  EXPECT_EQ(builtin_robot().camera.calibration_file, "");
+  const RobotLoad five = parse_robot(with_line("dictionary", "dictionary = \"DICT_5X5_100\""), "f");
+  ASSERT_TRUE(five.ok) << five.error;
+  EXPECT_EQ(five.robot.marker.dictionary_index(), 5);
+  int line = 0;
+  const RobotLoad bad =
+      parse_robot(with_line("dictionary", "dictionary = \"DICT_4x4_50\"", &line), "f");
+  EXPECT_FALSE(bad.ok);
+  EXPECT_NE(bad.error.find("f:" + std::to_string(line) +
+                           ": marker.dictionary: expected an OpenCV predefined ArUco dictionary"),
+            std::string::npos)
+      << bad.error;
+  EXPECT_NE(parse_robot(with_line("dictionary", "dictionary = 4"), "f")
+                .error.find("marker.dictionary: expected"),
+            std::string::npos);
+  // The id must exist in the dictionary: DICT_4X4_50 has ids 0 to 49.
+  const RobotLoad far = parse_robot(with_line("id", "id = 50"), "f");
+  EXPECT_FALSE(far.ok);
+  EXPECT_NE(far.error.find("marker.id 50 is not in DICT_4X4_50 (ids 0 to 49)"), std::string::npos)
+      << far.error;
+  const RobotLoad cal =
+      parse_robot(with_line("calibration_file", "calibration_file = \"cam.yaml\""), "f");
+  ASSERT_TRUE(cal.ok) << cal.error;
+  EXPECT_EQ(cal.robot.camera.calibration_file, "cam.yaml");
+  EXPECT_NE(parse_robot(with_line("calibration_file", "calibration_file = 3"), "f")
+                .error.find("camera.calibration_file: expected a file path as a string"),
+            std::string::npos);
+}
+
 TEST(RobotFile, FrankaArraysNeedTheirLengthAndEveryEntryInRange) {
   RobotLoad r = parse_robot(with_line("lower_torque_Nm", "lower_torque_Nm = [20.0, 20.0]"), "f");
   ASSERT_FALSE(r.ok);
