@@ -18,6 +18,28 @@ option(HARMONI_BUILD_HOST "Build host tools (codegen, harmoni CLI, simulator)" $
 option(HARMONI_BUILD_TESTS "Build the test suites" ON)
 option(HARMONI_BUILD_BENCH "Build Google Benchmark suites" ${_host_default})
 option(HARMONI_SANITIZE "Build with ASan+UBSan" OFF)
+# Vision (hal/vision: ArUco marker detection, the simulator's rendered camera, camera
+# calibration) needs OpenCV 4 with the contrib aruco module (Debian: libopencv-dev and
+# libopencv-contrib-dev, a large package set). On by default when it is found; host side only,
+# the firmware never includes it.
+if(HARMONI_BUILD_HOST)
+  find_package(OpenCV 4 QUIET COMPONENTS core imgproc calib3d aruco)
+endif()
+if(OpenCV_FOUND)
+  set(_vision_default ON)
+else()
+  set(_vision_default OFF)
+endif()
+option(HARMONI_VISION "Build marker detection from camera images (OpenCV 4 + aruco)"
+       ${_vision_default})
+if(HARMONI_VISION AND NOT HARMONI_BUILD_HOST)
+  message(FATAL_ERROR "HARMONI_VISION needs the host build (HARMONI_BUILD_HOST=ON)")
+endif()
+if(HARMONI_VISION AND NOT OpenCV_FOUND)
+  message(FATAL_ERROR "HARMONI_VISION is ON but OpenCV 4 with the aruco module was not found: "
+    "install libopencv-dev libopencv-contrib-dev (toolchain/dev.sh deps) or configure with "
+    "-DHARMONI_VISION=OFF")
+endif()
 
 include(toolchain/flags.cmake)
 

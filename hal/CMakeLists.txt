@@ -38,6 +38,15 @@ target_link_libraries(harmoni_cli_args INTERFACE harmoni_hal CLI11::CLI11)
 # The target binary: the firmware on the posix HAL.
 add_executable(harmoni-fw posix/harmoni_fw_main.cpp)
 target_link_libraries(harmoni-fw PRIVATE harmoni_hal harmoni_cli_args)
+# Vision (hal/vision, HARMONI_VISION): the marker detector, the calibration file, the
+# simulator's rendered camera. OpenCV stays behind this library's headers.
+if(HARMONI_VISION)
+  add_library(harmoni_vision STATIC vision/marker_detector.cpp vision/camera_calibration.cpp
+    vision/scene_render.cpp vision/sim_camera.cpp)
+  target_include_directories(harmoni_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(harmoni_vision PUBLIC harmoni_hal PRIVATE ${OpenCV_LIBS} harmoni_flags)
+  target_compile_definitions(harmoni_vision PUBLIC HARMONI_VISION=1)
+endif()
 if(HARMONI_BUILD_HOST)
   add_subdirectory(sim/mujoco)
   add_subdirectory(sim/runner)

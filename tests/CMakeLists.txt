@@ -55,7 +55,7 @@ endif()
 
 # HARMONI_SKIP_TEST_DIRS (a list) leaves suites out of a local build while they are rebuilt.
 set(HARMONI_SKIP_TEST_DIRS "" CACHE STRING "Test folders to leave out of this build")
-foreach(sub kin arm base nav modes host sim integration fuzz bench franka)
+foreach(sub kin arm base nav modes host sim integration fuzz bench franka vision)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt AND NOT sub IN_LIST HARMONI_SKIP_TEST_DIRS)
     add_subdirectory(${sub})
   endif()

@@ -33,6 +33,9 @@ PACKAGES=(
   libboost-graph-dev                                 # Dijkstra benchmark peer
   libcli11-dev                                       # argument parsing (harmoni, harmoni-fw)
   nlohmann-json3-dev                                 # every --json output of harmoni
+  libopencv-dev libopencv-contrib-dev                # vision: ArUco marker detection, the
+                                                     # simulator's rendered camera (~190 packages;
+                                                     # HARMONI_VISION=OFF builds without them)
   user-mode-linux can-utils iproute2 kmod            # a real kernel CAN stack for the CAN tests
   clang-format clang-tidy                            # style and lint checks
   clang libclang-rt-14-dev                           # libFuzzer targets (tests/fuzz)
