@@ -26,6 +26,7 @@ constexpr const char* kDescription =
     "              [--log FILE] [--trace FILE] [--base-can IFACE] [--json] [--quiet]\n"
     "              [--link ADDR:PORT [--link-public] [--key FILE]] [--params FILE] [--linger S]\n"
     "              [--realtime|--fast] [--max-time S] [--robot FILE]\n"
+    "              [--marker rendered|geometric]\n"
     "  harmoni sim [--scenario NAME|FILE] --write-map FILE.yaml\n";
 
 constexpr const char* kFooter =
@@ -113,6 +114,21 @@ int cmd_sim(int argc, char** argv) {
          },
          "the operator's condition (default haptic)")
       ->type_name("haptic|no-haptic|distraction");
+  app.add_option_function<std::string>(
+         "--marker",
+         [&opt](const std::string& m) {
+           if (m == "rendered") {
+             opt.marker = hal::MarkerSource::kRendered;
+           } else if (m == "geometric") {
+             opt.marker = hal::MarkerSource::kGeometric;
+           } else {
+             throw hal::cli::BadValue("--marker is rendered or geometric, not '" + m + "'");
+           }
+         },
+         std::string("the marker detections: rendered camera images through the detector, or "
+                     "the geometric frustum model (default ") +
+             hal::marker_source_name(hal::default_marker_source()) + ")")
+      ->type_name("rendered|geometric");
   app.add_option("--robot", robot_file,
                  "a robot description (TOML; default: the built-in one, written out in "
                  "hal/robot/hunter-panda.toml): mounts, sensors, footprint, steering, for the "

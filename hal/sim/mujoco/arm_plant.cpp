@@ -382,6 +382,8 @@ Eigen::Vector3d ArmPlant::object_position() const {
   return {p[0], p[1], p[2]};
 }
 
+FramePose ArmPlant::object_pose() const { return body_pose(body_object_); }
+
 bool ArmPlant::object_in_bin() const {
   refresh_kinematics();
   const mjtNum* c = d_->site_xpos + 3 * site_bin_;

@@ -85,6 +85,7 @@ class ArmPlant {
   // Closed command, and both fingers touch the object.
   bool object_held() const { return object_held_; }
   Eigen::Vector3d object_position() const;
+  FramePose object_pose() const;  // its centre and axes (the rendered camera's marker)
   // The object's centre inside the bin's inner volume.
   bool object_in_bin() const;
 

@@ -81,6 +81,18 @@ void track_deviation(const std::vector<TrackPoint>& base, const std::vector<Trac
 
 }  // namespace
 
+const char* marker_source_name(MarkerSource m) {
+  return m == MarkerSource::kRendered ? "rendered" : "geometric";
+}
+
+MarkerSource default_marker_source() {
+#ifdef HARMONI_VISION
+  return MarkerSource::kRendered;
+#else
+  return MarkerSource::kGeometric;
+#endif
+}
+
 const char* condition_name(SimCondition c) {
   switch (c) {
     case SimCondition::kHaptic:

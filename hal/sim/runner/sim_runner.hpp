@@ -19,6 +19,14 @@ namespace harmoni::hal {
 enum class SimCondition { kHaptic, kNoHaptic, kDistraction };
 const char* condition_name(SimCondition c);
 
+// Where the core's marker detections come from: the eye-in-hand camera's rendered images through
+// the marker detector (hal/vision, issue 14; needs the vision build), or the geometric frustum
+// model (world_sensors.hpp) that yields a detection without an image.
+enum class MarkerSource { kGeometric, kRendered };
+const char* marker_source_name(MarkerSource m);
+// kRendered when this build has vision (HARMONI_VISION), else kGeometric.
+MarkerSource default_marker_source();
+
 struct SimOptions {
   Scenario scenario;
   // The robot (DESIGN §4a): the MJCF mounts, the sensor models, the footprint of the collision
@@ -26,6 +34,7 @@ struct SimOptions {
   // (init frames before the loop, recorded in the trace when they differ from the defaults).
   RobotDescription robot = builtin_robot();
   SimCondition condition = SimCondition::kHaptic;
+  MarkerSource marker = default_marker_source();
   std::uint64_t seed = 1;
   std::string log_path;    // empty: no log
   std::string trace_path;  // empty: no input trace (every CycleInput, for harmoni replay)

@@ -12,6 +12,9 @@
 #include "hal/sim/mujoco/arm_plant.hpp"
 #include "hal/sim/runner/operator_view.hpp"
 #include "hal/socketcan/socketcan_bus.hpp"
+#ifdef HARMONI_VISION
+#include "hal/vision/sim_camera.hpp"
+#endif
 
 namespace harmoni::hal {
 namespace {
@@ -22,6 +25,7 @@ constexpr double kPi = 3.14159265358979323846;
 constexpr std::uint32_t kScanEveryFrames = 143;   // ~7 Hz
 constexpr std::uint32_t kMarkerEveryFrames = 33;  // ~30 Hz
 constexpr std::uint32_t kPoseEveryFrames = 100;   // localisation at 10 Hz
+constexpr double kObjectHalf_m = 0.02;            // the 4 cm cube (scene_mjcf.hpp)
 
 sim::HunterEmulatorConfig emulator_config(const RobotDescription& robot) {
   sim::HunterEmulatorConfig c;
@@ -70,6 +74,28 @@ std::string SimWorld::setup() {
   }
   plant_->set_base_pose(sc_.start_x_m, sc_.start_y_m, sc_.start_yaw_rad);
   plant_->set_object_position(sc_.object_x_m, sc_.object_y_m, sc_.object_z_m + 0.02);
+  if (opt_.marker == MarkerSource::kRendered) {
+#ifdef HARMONI_VISION
+    const RobotDescription& r = opt_.robot;
+    vision::SimCameraConfig cc;
+    cc.cam = {r.camera.fx_px,    r.camera.fy_px,    r.camera.cx_px, r.camera.cy_px, {},
+              r.camera.width_px, r.camera.height_px};
+    // The robot looks for its marker; the object carries the scenario's (they may differ).
+    cc.marker = {r.marker.dictionary_index(), r.marker.id, r.marker.size_m};
+    cc.printed_id = static_cast<int>(sc_.marker_id);
+    // The sticker on the cube's top face: the eye-in-hand camera looks down on it.
+    cc.face[0] = 0;
+    cc.face[1] = 0;
+    cc.face[2] = 1;
+    cc.seed = opt_.seed;
+    if (std::string e = vision::SimCamera::check(cc); !e.empty()) {
+      return "the rendered camera: " + e;
+    }
+    camera_images_ = std::make_unique<vision::SimCamera>(sc_, cc);
+#else
+    return "the rendered camera needs the vision build (HARMONI_VISION); use --marker geometric";
+#endif
+  }
   return {};
 }
 
@@ -86,6 +112,38 @@ std::string SimWorld::init(app::Controller& ctl, TraceInit& init) {
 const CanStats* SimWorld::bus_stats() const { return bus_ ? &bus_->stats() : nullptr; }
 
 std::uint64_t SimWorld::plant_collisions() const { return plant_->collision_count(); }
+
+// The rendered camera: the core gets the previous capture's detection (one camera period of
+// latency, fixed, so the run does not depend on the worker's speed), then this frame's image
+// goes to the worker.
+void SimWorld::read_camera(std::uint64_t f, const double cam_p[3], const double cam_R[9],
+                           app::CycleInput& ci) {
+#ifdef HARMONI_VISION
+  const vision::MarkerPose m = camera_images_->collect();
+  if (m.status == vision::DetectStatus::kDetected) {
+    double obj[3];
+    vision::SimCamera::object_in_camera(m, kObjectHalf_m, obj);
+    ci.has_marker = true;
+    ci.marker.marker_id = static_cast<std::uint32_t>(m.id);
+    ci.marker.x_m = obj[0];
+    ci.marker.y_m = obj[1];
+    ci.marker.z_m = obj[2];
+  }
+  vision::WorldPose cam, obj;
+  const sim::FramePose o = plant_->object_pose();
+  for (int r = 0; r < 3; ++r) {
+    cam.p_m[r] = cam_p[r];
+    obj.p_m[r] = o.p[r];
+    for (int c = 0; c < 3; ++c) {
+      cam.R[3 * r + c] = cam_R[3 * r + c];
+      obj.R[3 * r + c] = o.R(r, c);
+    }
+  }
+  camera_images_->capture(f * 1000000u, cam, obj);
+#else
+  (void)f, (void)cam_p, (void)cam_R, (void)ci;
+#endif
+}
 
 bool SimWorld::read(std::uint64_t f, app::CycleInput& ci) {
   ci.lra = plant_->lra_state();
@@ -111,7 +169,11 @@ bool SimWorld::read(std::uint64_t f, app::CycleInput& ci) {
     for (int r = 0; r < 3; ++r) {
       for (int c = 0; c < 3; ++c) R[3 * r + c] = cam.R(r, c);
     }
-    ci.has_marker = simulate_marker(sc_, camera_, p, R, rng_, ci.marker);
+    if (camera_images_) {
+      read_camera(f, p, R, ci);
+    } else {
+      ci.has_marker = simulate_marker(sc_, camera_, p, R, rng_, ci.marker);
+    }
   }
   // Localisation: ground truth from the emulator every 100 ms. With a real bus the world knows
   // only where the base started (as a lab sets the initial pose); the core dead-reckons from

@@ -26,6 +26,9 @@ class ArmPlant;
 }
 
 namespace harmoni::hal {
+namespace vision {
+class SimCamera;
+}
 
 class SocketCanBus;
 
@@ -69,6 +72,8 @@ class SimWorld : public World {
   std::uint32_t distractions() const { return op_.blanks(); }
 
  private:
+  void read_camera(std::uint64_t frame, const double cam_p[3], const double cam_R[9],
+                   app::CycleInput& in);
   void measure(std::uint64_t frame, const app::CycleOutput& out, const app::Controller& ctl,
                const sim::Pose2D& base, double base_speed_mps);
 
@@ -83,6 +88,7 @@ class SimWorld : public World {
   std::mt19937_64 rng_;
   const LidarModel lidar_;
   const CameraModel camera_;
+  std::unique_ptr<vision::SimCamera> camera_images_;  // MarkerSource::kRendered
   const BaseFootprint footprint_;
 
   // With a real bus the base's true pose lives on the other side of it: the world places the
