@@ -38,6 +38,7 @@ MarkerDetector::MarkerDetector(const Intrinsics& cam, const MarkerSpec& marker,
   impl_->params = cv::aruco::DetectorParameters::create();
   // Sub-pixel corners for pose work (the 4.6 default is none).
   impl_->params->cornerRefinementMethod = cv::aruco::CORNER_REFINE_SUBPIX;
+  impl_->params->cornerRefinementWinSize = 2;
   // Fewer threshold windows than the default sweep (3, 13, 23): the detection time budget.
   impl_->params->adaptiveThreshWinSizeMin = 5;
   impl_->params->adaptiveThreshWinSizeMax = 25;

@@ -179,14 +179,17 @@ void SceneRenderer::render(const RenderScene& sc, const double cam_p[3], const d
   auto ray = [&](double u, double v) {
     return to_world(R, (u - cam_.cx_px) / cam_.fx_px, (v - cam_.cy_px) / cam_.fy_px, 1.0);
   };
-  // Floor (z = 0) and background.
+  // Floor (z = 0) and background. Only the ray's z matters here; it is linear in u.
+  const double dz_du = R[6] / cam_.fx_px;
   for (int v = 0; v < H; ++v) {
     float* row = img.ptr<float>(v);
+    double* drow = depth.data() + static_cast<std::size_t>(v) * W;
+    const double z0 = ray(0, v).z;
     for (int u = 0; u < W; ++u) {
-      const Vec3 d = ray(u, v);
-      if (d.z < -1e-9 && cam_p[2] > 0) {
+      const double dz = z0 + dz_du * u;
+      if (dz < -1e-9 && cam_p[2] > 0) {
         row[u] = static_cast<float>(sc.floor_grey);
-        depth[static_cast<std::size_t>(v) * W + u] = -cam_p[2] / d.z;
+        drow[u] = -cam_p[2] / dz;
       } else {
         row[u] = static_cast<float>(sc.background_grey);
       }
@@ -306,7 +309,7 @@ void SceneRenderer::render(const RenderScene& sc, const double cam_p[3], const d
         s ^= s << 17;
         g += sigma * table[s & 0xFFFF];
       }
-      o[u] = static_cast<std::uint8_t>(std::clamp(std::lround(g), 0L, 255L));
+      o[u] = static_cast<std::uint8_t>(std::clamp(g, 0.0f, 255.0f) + 0.5f);
     }
   }
 }
