@@ -23,7 +23,7 @@ option(HARMONI_SANITIZE "Build with ASan+UBSan" OFF)
 # libopencv-contrib-dev, a large package set). On by default when it is found; host side only,
 # the firmware never includes it.
 if(HARMONI_BUILD_HOST)
-  find_package(OpenCV 4 QUIET COMPONENTS core imgproc calib3d aruco)
+  find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs calib3d aruco)
 endif()
 if(OpenCV_FOUND)
   set(_vision_default ON)

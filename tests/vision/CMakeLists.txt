@@ -1,7 +1,12 @@
 # Marker detection from images (hal/vision, issue 14): only with the vision build.
 if(TARGET harmoni_vision)
-  add_executable(harmoni_vision_tests marker_detector_test.cpp camera_calibration_test.cpp)
-  target_link_libraries(harmoni_vision_tests PRIVATE harmoni_vision harmoni_test_support)
+  add_executable(harmoni_vision_tests marker_detector_test.cpp camera_calibration_test.cpp
+    calibrate_test.cpp)
+  target_link_libraries(harmoni_vision_tests PRIVATE harmoni_vision harmoni_test_support
+    ${OpenCV_LIBS})
+  target_include_directories(harmoni_vision_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_compile_definitions(harmoni_vision_tests PRIVATE HARMONI_BIN="$<TARGET_FILE:harmoni>")
+  add_dependencies(harmoni_vision_tests harmoni)
   gtest_discover_tests(harmoni_vision_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60)
 endif()
 if(TARGET harmoni_vision AND HARMONI_BUILD_BENCH)
