@@ -42,7 +42,7 @@ target_link_libraries(harmoni-fw PRIVATE harmoni_hal harmoni_cli_args)
 # simulator's rendered camera. OpenCV stays behind this library's headers.
 if(HARMONI_VISION)
   add_library(harmoni_vision STATIC vision/marker_detector.cpp vision/camera_calibration.cpp
-    vision/scene_render.cpp vision/sim_camera.cpp vision/calibrate.cpp)
+    vision/scene_render.cpp vision/sim_camera.cpp vision/calibrate.cpp vision/v4l2_capture.cpp)
   target_include_directories(harmoni_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(harmoni_vision PUBLIC harmoni_hal PRIVATE ${OpenCV_LIBS} harmoni_flags)
   target_compile_definitions(harmoni_vision PUBLIC HARMONI_VISION=1)
