@@ -159,6 +159,23 @@ void SimCamera::capture(std::uint64_t capture_ns, const WorldPose& camera,
   cv_.notify_all();
 }
 
+bool SimCamera::idle() {
+  std::lock_guard<std::mutex> l(mu_);
+  return done_;
+}
+
+bool SimCamera::try_collect(MarkerPose& out) {
+  {
+    std::lock_guard<std::mutex> l(mu_);
+    if (!done_) {
+      ++stats_.late;
+      return false;
+    }
+  }
+  out = collect();
+  return true;
+}
+
 MarkerPose SimCamera::collect() {
   std::unique_lock<std::mutex> l(mu_);
   cv_.wait(l, [this] { return done_; });

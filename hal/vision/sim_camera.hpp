@@ -38,7 +38,7 @@ struct SimCameraConfig {
 };
 
 struct SimCameraStats {
-  std::uint64_t captures = 0, rendered = 0, detected = 0, rejected = 0, other_id = 0;
+  std::uint64_t captures = 0, rendered = 0, detected = 0, rejected = 0, other_id = 0, late = 0;
 };
 
 class SimCamera {
@@ -55,6 +55,11 @@ class SimCamera {
   void capture(std::uint64_t capture_ns, const WorldPose& camera, const WorldPose& object);
   // The newest capture's result (waits for the worker); kNoMarker before any capture.
   MarkerPose collect();
+  // Paced runs (real time): the result only if the worker has finished, never waiting. When it
+  // has not (counted in stats().late) that camera frame gives the core nothing and starts no
+  // capture; the result comes at the next camera frame, one period older.
+  bool try_collect(MarkerPose& out);
+  bool idle();  // no capture pending: capture() would not wait
   // The marker's centre in the world for an object pose, and its rotation (columns x, y, z).
   WorldPose marker_pose(const WorldPose& object) const;
   // The object's centre from a detected marker pose in the camera frame: the sticker's face

@@ -44,3 +44,12 @@ if(TARGET harmoni_sim_bench)
   gtest_discover_tests(harmoni_sim_bench_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 300)
 endif()
+# The marker's source (issue 14): the rendered camera is the default with vision; the geometric
+# frustum model stays selectable; anything else is refused.
+add_test(NAME sim_cli_rejects_bad_marker_source COMMAND harmoni sim --marker photo)
+set_tests_properties(sim_cli_rejects_bad_marker_source PROPERTIES
+  PASS_REGULAR_EXPRESSION "--marker is rendered or geometric, not 'photo'")
+add_test(NAME sim_cli_paper_completes_geometric_marker
+         COMMAND harmoni sim --quiet --json --marker geometric)
+set_tests_properties(sim_cli_paper_completes_geometric_marker PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"completed\":true.*\"worst_frame_us\"" TIMEOUT 600)

@@ -14,6 +14,10 @@
 #include "hal/socketcan/socketcan_bus.hpp"
 #ifdef HARMONI_VISION
 #include "hal/vision/sim_camera.hpp"
+#else
+namespace harmoni::hal::vision {
+class SimCamera {};  // never made without vision; complete for the unique_ptr's deleter
+}  // namespace harmoni::hal::vision
 #endif
 
 namespace harmoni::hal {
@@ -119,7 +123,15 @@ std::uint64_t SimWorld::plant_collisions() const { return plant_->collision_coun
 void SimWorld::read_camera(std::uint64_t f, const double cam_p[3], const double cam_R[9],
                            app::CycleInput& ci) {
 #ifdef HARMONI_VISION
-  const vision::MarkerPose m = camera_images_->collect();
+  // Fast runs wait for the worker (the same run for the same seed); paced runs never wait in
+  // the frame: a late result is dropped and this camera frame captures nothing new.
+  const bool paced = !opt_.base_can.empty() || opt_.realtime;
+  vision::MarkerPose m;
+  if (paced) {
+    if (!camera_images_->try_collect(m)) return;
+  } else {
+    m = camera_images_->collect();
+  }
   if (m.status == vision::DetectStatus::kDetected) {
     double obj[3];
     vision::SimCamera::object_in_camera(m, kObjectHalf_m, obj);
