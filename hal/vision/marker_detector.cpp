@@ -64,6 +64,16 @@ MarkerPose fail(DetectStatus s, std::string why, std::uint64_t t, int seen = 0) 
 }  // namespace
 
 MarkerPose MarkerDetector::detect(const ImageView& im, std::uint64_t capture_ns) const {
+  // OpenCV reports trouble by exception; a frame must never take the caller down.
+  try {
+    return detect_checked(im, capture_ns);
+  } catch (const cv::Exception& e) {
+    return fail(DetectStatus::kBadImage, "OpenCV could not process the frame: " + e.msg,
+                capture_ns);
+  }
+}
+
+MarkerPose MarkerDetector::detect_checked(const ImageView& im, std::uint64_t capture_ns) const {
   const int channels = im.format == PixelFormat::kBgr8 ? 3 : 1;
   if (im.data == nullptr || im.width_px <= 0 || im.height_px <= 0) {
     return fail(DetectStatus::kBadImage, "the frame has no pixels", capture_ns);

@@ -53,6 +53,8 @@ class MarkerDetector {
   const MarkerSpec& marker() const { return marker_; }
 
  private:
+  MarkerPose detect_checked(const ImageView& image, std::uint64_t capture_ns) const;
+
   struct Impl;
   Intrinsics cam_;
   MarkerSpec marker_;
