@@ -52,3 +52,18 @@ if(TARGET harmoni_sim_bench)
   gtest_discover_tests(harmoni_sim_bench_tests DISCOVERY_MODE PRE_TEST DISCOVERY_TIMEOUT 60
                        PROPERTIES TIMEOUT 300)
 endif()
+# The marker's source (issue 14): the geometric frustum model (the default) or the rendered
+# camera through the detector (with vision); anything else is refused.
+add_test(NAME sim_cli_rejects_bad_marker_source COMMAND harmoni sim --marker photo)
+set_tests_properties(sim_cli_rejects_bad_marker_source PROPERTIES
+  PASS_REGULAR_EXPRESSION "--marker is rendered or geometric, not 'photo'")
+add_test(NAME sim_cli_paper_completes_geometric_marker
+         COMMAND harmoni sim --quiet --json --marker geometric)
+set_tests_properties(sim_cli_paper_completes_geometric_marker PROPERTIES
+  PASS_REGULAR_EXPRESSION "\"completed\":true.*\"worst_frame_us\"" TIMEOUT 600)
+if(HARMONI_VISION)
+  add_test(NAME sim_cli_paper_completes_rendered_marker
+           COMMAND harmoni sim --quiet --json --marker rendered)
+  set_tests_properties(sim_cli_paper_completes_rendered_marker PROPERTIES
+    PASS_REGULAR_EXPRESSION "\"completed\":true.*\"collisions\":0," TIMEOUT 900)
+endif()

@@ -99,6 +99,15 @@ void track_deviation(const std::vector<TrackPoint>& base, const std::vector<Trac
 
 }  // namespace
 
+const char* marker_source_name(MarkerSource m) {
+  return m == MarkerSource::kRendered ? "rendered" : "geometric";
+}
+
+// The geometric model for now, in every build: a rendered paper run costs about 60 s of CPU
+// against 4 s, too much for the many runs of the default test suite (and 3x that under ASan).
+// `--marker rendered` selects the camera; it becomes the default once the renderer is cheaper.
+MarkerSource default_marker_source() { return MarkerSource::kGeometric; }
+
 const char* condition_name(SimCondition c) {
   switch (c) {
     case SimCondition::kHaptic:

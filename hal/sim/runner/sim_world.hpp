@@ -28,6 +28,9 @@ class ArmPlant;
 }
 
 namespace harmoni::hal {
+namespace vision {
+class SimCamera;
+}
 
 class SocketCanBus;
 namespace ydlidar {
@@ -83,6 +86,8 @@ class SimWorld : public World {
  private:
   std::string start_lidar();
   double emulated_range_m(double angle_cw_deg);  // the emulator's thread
+  void read_camera(std::uint64_t frame, const double cam_p[3], const double cam_R[9],
+                   app::CycleInput& in);
   void measure(std::uint64_t frame, const app::CycleOutput& out, const app::Controller& ctl,
                const sim::Pose2D& base, double base_speed_mps);
 
@@ -104,6 +109,7 @@ class SimWorld : public World {
   std::mt19937_64 rng_;
   const LidarModel lidar_;
   const CameraModel camera_;
+  std::unique_ptr<vision::SimCamera> camera_images_;  // MarkerSource::kRendered
   const BaseFootprint footprint_;
 
   // With a real bus the base's true pose lives on the other side of it: the world places the
