@@ -40,13 +40,24 @@ target_link_libraries(harmoni_cli_args INTERFACE harmoni_hal CLI11::CLI11)
 add_executable(harmoni-fw posix/harmoni_fw_main.cpp)
 target_link_libraries(harmoni-fw PRIVATE harmoni_hal harmoni_cli_args)
 # Vision (hal/vision, HARMONI_VISION): the marker detector, the calibration file, the
-# simulator's rendered camera. OpenCV stays behind this library's headers.
+# simulator's rendered camera. OpenCV stays behind this library's headers. Only core, imgproc,
+# calib3d and aruco (about 25 shared libraries): the `harmoni` CLI links this, and it also runs
+# hunter-emu and ctl on the target.
 if(HARMONI_VISION)
   add_library(harmoni_vision STATIC vision/marker_detector.cpp vision/camera_calibration.cpp
-    vision/scene_render.cpp vision/sim_camera.cpp vision/calibrate.cpp vision/v4l2_capture.cpp)
+    vision/scene_render.cpp vision/sim_camera.cpp)
   target_include_directories(harmoni_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
-  target_link_libraries(harmoni_vision PUBLIC harmoni_hal PRIVATE ${OpenCV_LIBS} harmoni_flags)
+  target_link_libraries(harmoni_vision PUBLIC harmoni_hal
+    PRIVATE opencv_core opencv_imgproc opencv_calib3d opencv_aruco harmoni_flags)
   target_compile_definitions(harmoni_vision PUBLIC HARMONI_VISION=1)
+  # Image files and MJPG frames (imgcodecs): calibration from image files and V4L2 capture.
+  # imgcodecs pulls in GDAL, HDF5, Poppler and ~130 more shared libraries, so it is kept out of
+  # `harmoni` and linked only by harmoni-camera (host/camera): loading and locking those at start
+  # cost the 1 kHz executive ~190 ms in the UML HIL run (hal/posix/rt_runner.cpp).
+  add_library(harmoni_vision_io STATIC vision/calibrate.cpp vision/v4l2_capture.cpp)
+  target_include_directories(harmoni_vision_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
+  target_link_libraries(harmoni_vision_io PUBLIC harmoni_vision
+    PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d harmoni_flags)
 endif()
 if(HARMONI_BUILD_HOST)
   add_subdirectory(sim/mujoco)

@@ -1,5 +1,9 @@
-# Host tools: the code generator and the `harmoni` CLI. Not part of the cross build.
+# Host tools: the code generator, the `harmoni` CLI and harmoni-camera (the vision build's image
+# tools, which `harmoni camera` runs). Not part of the cross build.
 add_subdirectory(cli)
+if(HARMONI_VISION)
+  add_subdirectory(camera)
+endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/codegen/CMakeLists.txt)
   add_subdirectory(codegen)
 endif()

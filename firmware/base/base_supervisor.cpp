@@ -117,8 +117,12 @@ void BaseSupervisor::step_frame(const CanFrame* rx, std::size_t n, double v_x_mp
   }
 
   // Silence: armed once the base has been heard at all.
-  if (seen_motion_ && status_.frames_since_motion >= cfg_.feedback_timeout_frames)
+  if (seen_motion_ && status_.frames_since_motion >= cfg_.feedback_timeout_frames) {
     raise_stop(kStopFeedbackLost);
+    // The last 0x221 no longer says how the base moves: odometry must not go on integrating it
+    // (the pose would run on at the last speed, into the walls of the map).
+    status_.measured = BodyTwist{};
+  }
   if (seen_state_ && status_.frames_since_state >= cfg_.state_timeout_frames)
     raise_stop(kStopStateLost);
 

@@ -75,7 +75,7 @@ struct BaseStatus {
   FaultInfo fault;                       // its fault word, read under both layouts
   std::uint16_t latched_fault_word = 0;  // the word that raised kStopBaseFault
   MotionState motion;                    // latest 0x221
-  BodyTwist measured;                    // the twist that 0x221 implies
+  BodyTwist measured;                    // the twist the last 0x221 implies; zero once it is lost
   HunterSetpoint target;                 // the request after the Ackermann conversion
   MotionCommand command;                 // the last 0x111 sent
 

@@ -30,14 +30,10 @@ std::int64_t now_mono_ns() {
 
 RtSetup setup_realtime(const RtConfig& cfg) {
   RtSetup s;
-  sched_param sp{};
-  sp.sched_priority = cfg.priority;
-  if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
-    s.fifo = true;
-  } else {
-    s.warnings.push_back(std::string("SCHED_FIFO not permitted (") + std::strerror(errno) +
-                         "); running with normal scheduling, expect larger latency tails");
-  }
+  // Memory first, at the caller's normal priority: mlockall faults in every mapped page (a
+  // process linking many shared libraries maps hundreds of MB), and done at SCHED_FIFO it holds
+  // the CPU against every other real-time thread of that priority for as long (measured in the
+  // UML guest: ~190 ms of a 1 kHz executive's wake-ups lost while hunter-emu started).
   if (cfg.lock_memory) {
     if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) {
       s.locked = true;
@@ -45,6 +41,14 @@ RtSetup setup_realtime(const RtConfig& cfg) {
       s.warnings.push_back(std::string("mlockall failed (") + std::strerror(errno) +
                            "); pages may fault in the control loop");
     }
+  }
+  sched_param sp{};
+  sp.sched_priority = cfg.priority;
+  if (sched_setscheduler(0, SCHED_FIFO, &sp) == 0) {
+    s.fifo = true;
+  } else {
+    s.warnings.push_back(std::string("SCHED_FIFO not permitted (") + std::strerror(errno) +
+                         "); running with normal scheduling, expect larger latency tails");
   }
   return s;
 }

@@ -1,103 +1,54 @@
-// harmoni camera calibrate IMAGES... -o cam.yaml: the eye-in-hand camera's calibration file
-// (hal/vision/camera_calibration.hpp) from chessboard images. Needs the vision build.
-#ifdef HARMONI_VISION
+// harmoni camera ...: runs harmoni-camera, the vision build's image tools, from the folder this
+// binary is in (host/camera/main.cpp says why it is a program of its own). What it prints and
+// its exit status are the command's.
+#include <limits.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <string>
 #include <vector>
 
-#include "hal/posix/cli_args.hpp"
-#include "hal/vision/calibrate.hpp"
-#include "hal/vision/camera_calibration.hpp"
 #include "host/cli/commands.hpp"
 
 namespace harmoni::cli {
 namespace {
 
-int positive_int(const std::string& flag, const std::string& v, int lo, int hi) {
-  std::uint64_t n = 0;
-  if (!hal::cli::parse_u64(v, n) || n < static_cast<std::uint64_t>(lo) ||
-      n > static_cast<std::uint64_t>(hi)) {
-    throw hal::cli::BadValue(flag + " needs a whole number from " + std::to_string(lo) + " to " +
-                             std::to_string(hi) + ", got '" + v + "'");
+// The folder of the running executable ("" if /proc cannot say).
+std::string own_folder() {
+  char buf[PATH_MAX];
+  const ssize_t n = readlink("/proc/self/exe", buf, sizeof buf - 1);
+  if (n <= 0) return {};
+  const std::string path(buf, static_cast<std::size_t>(n));
+  const auto slash = path.rfind('/');
+  return slash == std::string::npos ? std::string{} : path.substr(0, slash);
+}
+
+int cmd_camera(int argc, char** argv) {
+  const std::string folder = own_folder();
+  const std::string tool = folder.empty() ? std::string{} : folder + "/harmoni-camera";
+  if (tool.empty() || access(tool.c_str(), X_OK) != 0) {
+    std::fprintf(stderr,
+                 "harmoni camera: %s not found: the camera tools come with the vision build "
+                 "(OpenCV 4 with aruco: toolchain/dev.sh deps, then configure with "
+                 "-DHARMONI_VISION=ON)\n",
+                 tool.empty() ? "harmoni-camera" : tool.c_str());
+    return 2;
   }
-  return static_cast<int>(n);
+  std::vector<char*> args;
+  std::string name = "harmoni-camera";
+  args.push_back(name.data());
+  for (int i = 0; i < argc; ++i) args.push_back(argv[i]);
+  args.push_back(nullptr);
+  std::fflush(stdout);
+  execv(tool.c_str(), args.data());
+  std::fprintf(stderr, "harmoni camera: cannot run %s: %s\n", tool.c_str(), std::strerror(errno));
+  return 1;
 }
 
 }  // namespace
 
-int cmd_camera(int argc, char** argv) {
-  std::string what, out_path, board = "chessboard";
-  std::vector<std::string> images;
-  hal::vision::BoardSpec spec;
-  CLI::App app{
-      "harmoni camera: the eye-in-hand camera's calibration.\n"
-      "  harmoni camera calibrate IMAGES... -o cam.yaml [--board chessboard]\n"
-      "                 [--cols N --rows N --square-m S]\n",
-      "harmoni camera"};
-  hal::cli::set_defaults(app);
-  app.add_option("what", what, "calibrate")->type_name("calibrate");
-  app.add_option("images", images, "images of the board (PNG, JPEG, PGM ...)")
-      ->type_name("IMAGES...");
-  app.add_option("-o", out_path, "write the OpenCV calibration YAML here")->type_name("FILE");
-  app.add_option_function<std::string>(
-         "--board",
-         [&board](const std::string& b) {
-           if (b != "chessboard") {
-             throw hal::cli::BadValue(
-                 b == "charuco" ? std::string("--board charuco is not implemented yet; print a "
-                                              "chessboard (--board chessboard)")
-                                : "--board is chessboard, not '" + b + "'");
-           }
-           board = b;
-         },
-         "the calibration target (default chessboard)")
-      ->type_name("chessboard");
-  app.add_option_function<std::string>(
-         "--cols", [&spec](const std::string& v) { spec.cols = positive_int("--cols", v, 3, 50); },
-         "inner corners per row (default 9)")
-      ->type_name("N");
-  app.add_option_function<std::string>(
-         "--rows", [&spec](const std::string& v) { spec.rows = positive_int("--rows", v, 3, 50); },
-         "inner corners per column (default 6)")
-      ->type_name("N");
-  app.add_option_function<std::string>(
-         "--square-m",
-         [&spec](const std::string& v) {
-           if (!hal::cli::parse_real(v, spec.square_m) || !(spec.square_m > 0) ||
-               spec.square_m > 1.0) {
-             throw hal::cli::BadValue("--square-m needs a side in metres in (0, 1], got '" + v +
-                                      "'");
-           }
-         },
-         "the squares' side in metres (default 0.025)")
-      ->type_name("S");
-  if (const int rc = hal::cli::parse(app, argc, argv); rc >= 0) return rc;
-  if (what != "calibrate") {
-    std::fprintf(stderr, "harmoni camera: %s\n",
-                 what.empty() ? "give calibrate ('harmoni camera --help')"
-                              : ("unknown subcommand '" + what + "' (calibrate)").c_str());
-    return 2;
-  }
-  if (out_path.empty() || images.empty()) {
-    std::fprintf(stderr, "harmoni camera calibrate: give the images and -o FILE\n");
-    return 2;
-  }
-  const hal::vision::CalibrationResult r = hal::vision::calibrate_chessboard(images, spec);
-  if (!r.ok) {
-    std::fprintf(stderr, "harmoni camera calibrate: %s; nothing written\n", r.error.c_str());
-    return 2;
-  }
-  if (std::string e = hal::vision::save_calibration(out_path, r.cam, r.rms_px); !e.empty()) {
-    std::fprintf(stderr, "harmoni camera calibrate: %s\n", e.c_str());
-    return 1;
-  }
-  std::printf("%d images, RMS reprojection error %.3f px: fx %.2f fy %.2f cx %.2f cy %.2f -> %s\n",
-              r.images, r.rms_px, r.cam.fx_px, r.cam.fy_px, r.cam.cx_px, r.cam.cy_px,
-              out_path.c_str());
-  return 0;
-}
-
 HARMONI_CLI_COMMAND("camera", cmd_camera, "calibrate the eye-in-hand camera (vision build)");
 
 }  // namespace harmoni::cli
-#endif

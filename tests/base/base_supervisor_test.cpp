@@ -152,6 +152,9 @@ TEST(BaseSupervisor, StopsAndCuesAfter100msOfFeedbackSilence) {
   EXPECT_EQ(frames_to_stop + static_cast<int>(since), 100)
       << "stops exactly 100 frames after the last 0x221";
   EXPECT_TRUE(rig.sup.status().stop_reasons & kStopFeedbackLost);
+  // The measured twist does not hold the last 0x221's 0.5 m/s: odometry stops integrating.
+  EXPECT_EQ(rig.sup.status().measured.v_x_mps, 0.0);
+  EXPECT_EQ(rig.sup.status().measured.v_yaw_radps, 0.0);
   // Zero speed from the first command after the stop on.
   const auto cmds = rig.sent_with_id(kIdMotionCommand, rig.n - 190);
   ASSERT_FALSE(cmds.empty());

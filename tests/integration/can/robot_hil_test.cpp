@@ -55,6 +55,14 @@ bool poll_for(const std::function<bool()>& done, double seconds) {
   return done();
 }
 
+// The Hunter emulator is on the bus (its first line is out) before harmoni-fw starts, as the real
+// base is powered before the firmware runs; a slow start of the emulator (loading its libraries
+// in the guest) then never falls inside the executive's run.
+bool hunter_on_bus(const std::string& out) {
+  return poll_for([&] { return test::read_file(out).find("hunter-emu: on ") != std::string::npos; },
+                  60);
+}
+
 // The number after `label` in `text` (-1 if absent).
 long long number_after(const std::string& text, const std::string& label) {
   const auto at = text.find(label);
@@ -70,6 +78,7 @@ TEST(RobotHil, HarmoniFwRobotCompletesThePaperTaskOnTheBenchAndTheHunterEmulator
                    "--rt-priority", "80", "--steps-per-wake", "5"},
                   dir + "/hil_emu.out");
   ASSERT_TRUE(emu.started());
+  ASSERT_TRUE(hunter_on_bus(dir + "/hil_emu.out")) << test::read_file(dir + "/hil_emu.out");
   const std::string log = dir + "/hil.hlog";
   // The run ends by itself when the task is done; --max-time bounds it (in frames) if it is not.
   test::Child fw({h.fw, "--robot", h.robot, "--log", log, "--max-time", "300"},
@@ -102,6 +111,7 @@ TEST(RobotHil, TheFollowersLoopKilledMidNavigationStopsTheBaseAndRecoversOnComma
   test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "120", "--rt",
                    "--rt-priority", "80", "--steps-per-wake", "5"},
                   dir + "/hil_emu2.out");
+  ASSERT_TRUE(hunter_on_bus(dir + "/hil_emu2.out")) << test::read_file(dir + "/hil_emu2.out");
   // The reflex 8 s in: the base is driving (it starts within about 2 s).
   test::Child fw({"env", "HARMONI_HIL_FAULTS=follower-reflex@8", h.fw, "--robot", h.robot, "--link",
                   "127.0.0.1:" + std::to_string(port), "--key", key, "--max-time", "30"},
@@ -165,6 +175,7 @@ TEST(RobotHil, TheHunterGoneStopsTheBaseAndTheRunGoesOn) {
       std::vector<std::string>{h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "60",
                                "--rt"},
       dir + "/hil_emu3.out");
+  ASSERT_TRUE(hunter_on_bus(dir + "/hil_emu3.out")) << test::read_file(dir + "/hil_emu3.out");
   test::Child fw({h.fw, "--robot", h.robot, "--link", "127.0.0.1:" + std::to_string(port), "--key",
                   key, "--max-time", "16"},
                  dir + "/hil_fw3.out");
@@ -181,7 +192,11 @@ TEST(RobotHil, TheHunterGoneStopsTheBaseAndTheRunGoesOn) {
       10))
       << status;
   EXPECT_EQ(fw.wait_exit(30000), 0) << test::read_file(dir + "/hil_fw3.out");
-  std::printf("%s", test::read_file(dir + "/hil_fw3.out").c_str());
+  const std::string report = test::read_file(dir + "/hil_fw3.out");
+  std::printf("%s", report.c_str());
+  // The bench places the base where the core's odometry says: with the feedback gone that pose
+  // stops too (it used to run on at the last measured speed into a wall).
+  EXPECT_NE(report.find("collisions 0 "), std::string::npos) << report;
 }
 
 // Floods the link with hellos and junk from another thread while harmoni-fw runs; returns the
@@ -191,6 +206,10 @@ std::string run_with_flood(const Hil& h, int port, bool flood, const std::string
   test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "40", "--rt",
                    "--rt-priority", "80", "--steps-per-wake", "5"},
                   dir + "/" + name + "_emu.out");
+  if (!hunter_on_bus(dir + "/" + name + "_emu.out")) {
+    ADD_FAILURE() << "hunter-emu did not start: " << test::read_file(dir + "/" + name + "_emu.out");
+    return {};
+  }
   test::Child fw(
       {h.fw, "--robot", h.robot, "--link", "127.0.0.1:" + std::to_string(port), "--max-time", "10"},
       dir + "/" + name + ".out");
@@ -254,6 +273,7 @@ TEST(RobotHil, DISABLED_TenSecondsReport) {
   test::Child emu({h.cli, "hunter-emu", "--can", test::can_iface(), "--seconds", "30", "--rt",
                    "--rt-priority", "80", "--steps-per-wake", "5"},
                   dir + "/d_emu.out");
+  ASSERT_TRUE(hunter_on_bus(dir + "/d_emu.out"));
   test::Child fw({h.fw, "--robot", h.robot, "--max-time", "10"}, dir + "/d_fw.out");
   fw.wait_exit(60000);
   emu.wait_exit(30000);
