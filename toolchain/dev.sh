@@ -165,16 +165,37 @@ cmd_test_extended() {
   head -c 16384 build/fuzz-corpus/seed.hlog >build/fuzz-corpus/fuzz_log_reader/seed.hlog
   # Every other target's seed, made by this build's own writers (tests/fuzz/fuzz_seeds.cpp).
   build/release/bin/harmoni-fuzz-seeds build/fuzz-corpus
+  # FUZZ_JOBS targets at a time (default: one per core); each target's last status lines are
+  # printed in order once all have run.
+  local jobs=${FUZZ_JOBS:-$(nproc)} running=0 name findings
+  log "test-extended: every fuzz target for ${secs} s, ${jobs} at a time"
+  touch build/fuzz-corpus/.started  # findings of this run are the artifacts newer than this
+  for f in build/release/bin/fuzz_*; do
+    [ -x "$f" ] || continue
+    name=$(basename "$f")
+    mkdir -p "build/fuzz-corpus/$name"
+    # -fork keeps going past a finding (each is written as crash-*/oom-*): the last status line
+    # gives the executions per second, the coverage and the crash/oom counts.
+    ( "$f" -max_total_time="$secs" -seed=1 -fork=1 -ignore_crashes=1 -ignore_ooms=1 \
+        -artifact_prefix="build/fuzz-corpus/$name-" "build/fuzz-corpus/$name" 2>&1 |
+        grep -E "^#[0-9]+:|ERROR|SUMMARY" | tail -n 4 >"build/fuzz-corpus/$name.summary" ) &
+    running=$((running + 1))
+    if [ "$running" -ge "$jobs" ]; then wait -n; running=$((running - 1)); fi
+  done
+  wait
   for f in build/release/bin/fuzz_*; do
     [ -x "$f" ] || continue
     log "test-extended: $f for ${secs} s"
-    # -fork keeps going past a finding (each is written as crash-*/oom-*): the last status line
-    # gives the executions per second, the coverage and the crash/oom counts.
-    mkdir -p "build/fuzz-corpus/$(basename "$f")"
-    "$f" -max_total_time="$secs" -seed=1 -fork=1 -ignore_crashes=1 -ignore_ooms=1 \
-      -artifact_prefix="build/fuzz-corpus/$(basename "$f")-" \
-      "build/fuzz-corpus/$(basename "$f")" 2>&1 | grep -E "^#[0-9]+:|ERROR|SUMMARY" | tail -n 4
+    cat "build/fuzz-corpus/$(basename "$f").summary"
   done
+  findings=$(find build/fuzz-corpus -maxdepth 1 -type f -newer build/fuzz-corpus/.started \
+    \( -name 'fuzz_*-crash-*' -o -name 'fuzz_*-oom-*' -o -name 'fuzz_*-leak-*' \
+    -o -name 'fuzz_*-timeout-*' \))
+  if [ -n "$findings" ]; then
+    echo "test-extended: the fuzzers found inputs that crash, leak, hang or exhaust memory:"
+    echo "$findings"
+    fail=1
+  fi
   log "test-extended: the paper task, conditions x seeds ${SEEDS:-1 2 3 4 5}"
   printf '%-12s %4s  %-9s %8s %8s %10s %10s %6s %8s\n' condition seed completed nav_s manip_s \
     dev_x_m dev_y_m coll min_m
@@ -195,7 +216,10 @@ sys.exit(0 if s["completed"] and s["collisions"] == 0 else 1)
 PY
     done
   done
-  [ "$fail" -eq 0 ] || { echo "test-extended: a paper run did not complete or collided"; return 1; }
+  [ "$fail" -eq 0 ] || {
+    echo "test-extended: failed (a fuzz finding above, or a paper run that did not complete or collided)"
+    return 1
+  }
   log "test-extended passed"
 }
 
