@@ -1,7 +1,7 @@
 # Marker detection from images (hal/vision, issue 14): only with the vision build.
 if(TARGET harmoni_vision)
   add_executable(harmoni_vision_tests marker_detector_test.cpp camera_calibration_test.cpp
-    calibrate_test.cpp v4l2_capture_test.cpp)
+    calibrate_test.cpp charuco_calibrate_test.cpp v4l2_capture_test.cpp)
   target_link_libraries(harmoni_vision_tests PRIVATE harmoni_vision_io harmoni_test_support
     ${OpenCV_LIBS})
   target_include_directories(harmoni_vision_tests SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
