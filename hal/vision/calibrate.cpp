@@ -152,7 +152,8 @@ CalibrationResult calibrate_charuco(const std::vector<std::string>& paths, const
           std::to_string(b.cols) + "x" + std::to_string(b.rows) + "-square ChArUco board";
       if (marker_ids.empty()) {
         r.error = p + ": no " + dictionary_name(b.dictionary) + " markers found, so no " +
-                  board_text + " (a plain chessboard needs --board chessboard)";
+                  board_text +
+                  " (a plain chessboard needs --board chessboard, other markers --dictionary)";
         return r;
       }
       std::vector<cv::Point2f> c;

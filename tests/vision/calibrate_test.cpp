@@ -137,8 +137,12 @@ TEST(CameraCalibrate, NotAnImageOrNoBoardExitsTwoAndWritesNothing) {
   EXPECT_EQ(
       run("calibrate " + imgs[0] + " " + imgs[1] + " " + imgs[2] + " -o " + out + " --cols 7"),
       2);  // the wrong board size finds no board
-  EXPECT_EQ(run("calibrate " + imgs[0] + " -o " + out + " --board charuco"), 2);
-  EXPECT_NE(err_text().find("charuco is not implemented"), std::string::npos) << err_text();
+  // The chessboard given as a ChArUco board (tests/vision/charuco_calibrate_test.cpp has more).
+  EXPECT_EQ(run("calibrate " + imgs[0] + " " + imgs[1] + " " + imgs[2] + " -o " + out +
+                " --board charuco --marker-m 0.018"),
+            2);
+  EXPECT_NE(err_text().find(imgs[0] + ": no DICT_4X4_50 markers found"), std::string::npos)
+      << err_text();
   EXPECT_FALSE(exists(out));
 }
 

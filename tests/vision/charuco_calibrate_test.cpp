@@ -1,6 +1,7 @@
-// ChArUco calibration (hal/vision/calibrate): rendered ChArUco boards of known intrinsics give
-// them back (fx, fy within 1 %, cx, cy within 5 px), views with part of the board out of the
-// image included; board layouts that cannot work are refused with a sentence.
+// harmoni camera calibrate --board charuco (hal/vision/calibrate): rendered ChArUco boards of
+// known intrinsics give them back (fx, fy within 1 %, cx, cy within 5 px), views with part of the
+// board out of the image included; bad board flags, a chessboard given as ChArUco and an image
+// showing too little of the board get a sentence naming the flag or file, exit 2, nothing written.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -102,6 +103,119 @@ TEST(CharucoCalibrate, BoardLayoutsThatCannotWorkAreRefused) {
   const CalibrationResult r = calibrate({"/nonexistent.png"}, b);
   EXPECT_FALSE(r.ok);
   EXPECT_NE(r.error.find("must be smaller than the squares"), std::string::npos) << r.error;
+}
+
+struct Outcome {
+  int rc;
+  std::string out, err;
+};
+
+Outcome run(const std::string& args) {
+  const int rc = std::system((std::string(HARMONI_BIN) + " camera " + args + " >" + dir() +
+                              "/out.txt 2>" + dir() + "/err.txt")
+                                 .c_str());
+  const auto text = [](const std::string& p) {
+    std::ifstream f(p);
+    return std::string(std::istreambuf_iterator<char>(f), {});
+  };
+  return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, text(dir() + "/out.txt"), text(dir() + "/err.txt")};
+}
+
+bool exists(const std::string& p) {
+  struct stat st {};
+  return stat(p.c_str(), &st) == 0;
+}
+
+std::string joined(const std::vector<std::string>& v) {
+  std::string s;
+  for (const auto& p : v) s += " " + p;
+  return s;
+}
+
+TEST(CharucoCalibrate, TheCommandWritesTheFileAndTheRmsLine) {
+  const std::string out = dir() + "/cam.yaml";
+  const Outcome r = run("calibrate" + joined(rendered_boards()) + " -o " + out +
+                        " --board charuco --cols 10 --rows 7 --square-m 0.025 --marker-m 0.019");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  EXPECT_NE(r.out.find("8 images, RMS reprojection error"), std::string::npos) << r.out;
+  ASSERT_TRUE(exists(out));
+  std::remove(out.c_str());
+}
+
+TEST(CharucoCalibrate, TheDictionaryFlagPicksTheMarkers) {
+  const std::vector<std::string> imgs = rendered_boards(cv::aruco::DICT_5X5_100);
+  const std::string out = dir() + "/cam5.yaml";
+  const std::string args = "calibrate" + joined(imgs) + " -o " + out +
+                           " --board charuco --square-m 0.025 --marker-m 0.019";
+  Outcome r = run(args);  // the default DICT_4X4_50 finds none of these markers
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find(imgs[0] + ": no DICT_4X4_50 markers found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("other markers --dictionary"), std::string::npos) << r.err;
+  EXPECT_FALSE(exists(out));
+  r = run(args + " --dictionary DICT_5X5_100");
+  ASSERT_EQ(r.rc, 0) << r.err;
+  ASSERT_TRUE(exists(out));
+  std::remove(out.c_str());
+}
+
+TEST(CharucoCalibrate, BadFlagsExitTwoNameTheFlagAndWriteNothing) {
+  const std::vector<std::string> imgs = rendered_boards();
+  const std::string out = dir() + "/never.yaml";
+  const std::string base = "calibrate" + joined(imgs) + " -o " + out;
+  const struct {
+    std::string flags, says;
+  } cases[] = {
+      {" --board charuco --marker-m 0.025",
+       "markers (--marker-m 0.025) must be smaller than the "
+       "squares they sit in (--square-m 0.025)"},
+      {" --board charuco --marker-m 0.019 --cols 3 --rows 3", "3x3 squares"},
+      {" --board charuco --marker-m 0.019 --dictionary DICT_4X4_51",
+       "--dictionary: 'DICT_4X4_51' is not an OpenCV predefined ArUco dictionary"},
+      {" --board charuco", "--board charuco needs --marker-m"},
+      {" --marker-m 0.019", "--marker-m is for --board charuco"},
+      {" --dictionary DICT_4X4_50", "--dictionary is for --board charuco"},
+      {" --board aruco", "--board is chessboard or charuco, not 'aruco'"},
+  };
+  for (const auto& c : cases) {
+    const Outcome r = run(base + c.flags);
+    EXPECT_EQ(r.rc, 2) << c.flags;
+    EXPECT_NE(r.err.find(c.says), std::string::npos) << c.flags << ": " << r.err;
+  }
+  EXPECT_FALSE(exists(out));
+}
+
+TEST(CharucoCalibrate, AChessboardOrTooLittleOfTheBoardIsRefusedByName) {
+  const std::vector<std::string> imgs = rendered_boards();
+  const std::string out = dir() + "/never.yaml";
+  // A plain chessboard (no markers): the 10x7-square board of the chessboard tests.
+  cv::Mat chess(kH, kW, CV_8U, cv::Scalar(245));
+  for (int y = 0; y < 7; ++y) {
+    for (int x = 0; x < 10; ++x) {
+      if (((x + y) & 1) == 0) {
+        cv::rectangle(chess, cv::Rect(70 + 50 * x, 65 + 50 * y, 50, 50), cv::Scalar(20),
+                      cv::FILLED);
+      }
+    }
+  }
+  const std::string chessboard = dir() + "/chessboard.png";
+  cv::imwrite(chessboard, chess);
+  const std::string flags = " -o " + out + " --board charuco --marker-m 0.019";
+  Outcome r = run("calibrate " + imgs[0] + " " + chessboard + " " + imgs[1] + flags);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find(chessboard + ": no DICT_4X4_50 markers found"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--board chessboard"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("nothing written"), std::string::npos) << r.err;
+  // Only the board's top-left corner in view: a few markers, fewer than 6 corners.
+  cv::Mat corner = view({0.0, 0.0, 0.0}, {-0.11, -0.07, 0.45});
+  corner(cv::Rect(250, 0, kW - 250, kH)).setTo(cv::Scalar(150));
+  corner(cv::Rect(0, 190, 250, kH - 190)).setTo(cv::Scalar(150));
+  const std::string little = dir() + "/corner.png";
+  cv::imwrite(little, corner);
+  r = run("calibrate " + imgs[0] + " " + imgs[1] + " " + little + flags);
+  EXPECT_EQ(r.rc, 2);
+  EXPECT_NE(r.err.find(little + ": "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("fewer than 6"), std::string::npos) << r.err;
+  EXPECT_FALSE(exists(out));
 }
 
 }  // namespace
