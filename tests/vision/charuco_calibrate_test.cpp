@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
@@ -27,6 +28,13 @@ std::string dir() {
   mkdir(d.c_str(), 0700);
   return d;
 }
+
+// The rendered images go when the test program ends.
+class RemoveDir : public ::testing::Environment {
+ public:
+  void TearDown() override { std::filesystem::remove_all(dir()); }
+};
+const ::testing::Environment* const kRemoveDir = ::testing::AddGlobalTestEnvironment(new RemoveDir);
 
 cv::Ptr<cv::aruco::CharucoBoard> board(int dictionary = cv::aruco::DICT_4X4_50) {
   return cv::aruco::CharucoBoard::create(10, 7, static_cast<float>(kSquareM),
