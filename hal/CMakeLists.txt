@@ -44,17 +44,20 @@ target_link_libraries(harmoni-fw PRIVATE harmoni_hal harmoni_cli_args)
 # calib3d and aruco (about 25 shared libraries): the `harmoni` CLI links this, and it also runs
 # hunter-emu and ctl on the target.
 if(HARMONI_VISION)
+  # V4L2 capture is here too: MJPG frames are decoded by
+  # libjpeg (libjpeg62-turbo-dev, one small library), not imgcodecs, so harmoni-fw can link it.
+  find_package(JPEG REQUIRED)
   add_library(harmoni_vision STATIC vision/marker_detector.cpp vision/camera_calibration.cpp
-    vision/scene_render.cpp vision/sim_camera.cpp)
+    vision/scene_render.cpp vision/sim_camera.cpp vision/jpeg_grey.cpp vision/v4l2_capture.cpp)
   target_include_directories(harmoni_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(harmoni_vision PUBLIC harmoni_hal
-    PRIVATE opencv_core opencv_imgproc opencv_calib3d opencv_aruco harmoni_flags)
+    PRIVATE opencv_core opencv_imgproc opencv_calib3d opencv_aruco JPEG::JPEG harmoni_flags)
   target_compile_definitions(harmoni_vision PUBLIC HARMONI_VISION=1)
-  # Image files and MJPG frames (imgcodecs): calibration from image files and V4L2 capture.
-  # imgcodecs pulls in GDAL, HDF5, Poppler and ~130 more shared libraries, so it is kept out of
-  # `harmoni` and linked only by harmoni-camera (host/camera): loading and locking those at start
-  # cost the 1 kHz executive ~190 ms in the UML HIL run (hal/posix/rt_runner.cpp).
-  add_library(harmoni_vision_io STATIC vision/calibrate.cpp vision/v4l2_capture.cpp)
+  # Image files (imgcodecs): calibration from image files. imgcodecs pulls in GDAL, HDF5,
+  # Poppler and ~130 more shared libraries, so it is kept out of `harmoni` and harmoni-fw and
+  # linked only by harmoni-camera (host/camera): loading and locking those at start cost the
+  # 1 kHz executive ~190 ms in the UML HIL run (hal/posix/rt_runner.cpp).
+  add_library(harmoni_vision_io STATIC vision/calibrate.cpp)
   target_include_directories(harmoni_vision_io SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(harmoni_vision_io PUBLIC harmoni_vision
     PRIVATE opencv_core opencv_imgproc opencv_imgcodecs opencv_calib3d harmoni_flags)

@@ -36,6 +36,7 @@ PACKAGES=(
   libopencv-dev libopencv-contrib-dev                # vision: ArUco marker detection, the
                                                      # simulator's rendered camera (~190 packages;
                                                      # HARMONI_VISION=OFF builds without them)
+  libjpeg62-turbo-dev                                # vision: MJPG camera frames to grey
   user-mode-linux can-utils iproute2 kmod            # a real kernel CAN stack for the CAN tests
   clang-format clang-tidy                            # style and lint checks
   clang libclang-rt-14-dev                           # libFuzzer targets (tests/fuzz)

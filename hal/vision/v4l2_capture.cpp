@@ -8,9 +8,11 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
-#include <opencv2/imgcodecs.hpp>
+
+#include "hal/vision/jpeg_grey.hpp"
 
 namespace harmoni::hal::vision {
 namespace {
@@ -113,54 +115,78 @@ std::string V4l2Capture::open(const std::string& device, int width_px, int heigh
   return {};
 }
 
+std::string V4l2Capture::to_grey(std::uint32_t fourcc, const std::uint8_t* data, std::size_t bytes,
+                                 std::uint32_t bytes_per_line, int width_px, int height_px,
+                                 V4l2Frame& out) {
+  out.width_px = width_px;
+  out.height_px = height_px;
+  out.bytes_used = bytes;
+  const std::size_t pixels =
+      static_cast<std::size_t>(width_px) * static_cast<std::size_t>(height_px);
+  out.grey.resize(pixels);
+  if (fourcc == V4L2_PIX_FMT_YUYV) {
+    const std::size_t need =
+        static_cast<std::size_t>(bytes_per_line) * static_cast<std::size_t>(height_px);
+    if (bytes < need || bytes_per_line < 2u * static_cast<std::uint32_t>(width_px)) {
+      return "a short or damaged frame (" + std::to_string(bytes) + " of " + std::to_string(need) +
+             " bytes)";
+    }
+    for (int y = 0; y < height_px; ++y) {
+      const std::uint8_t* row = data + static_cast<std::size_t>(y) * bytes_per_line;
+      std::uint8_t* o = out.grey.data() + static_cast<std::size_t>(y) * width_px;
+      for (int x = 0; x < width_px; ++x) o[x] = row[2 * x];  // Y0 U Y1 V
+    }
+    return {};
+  }
+  if (fourcc == V4L2_PIX_FMT_MJPEG) {
+    return decode_jpeg_grey(data, bytes, width_px, height_px, out.grey.data());
+  }
+  return "a frame in " + fourcc_text(fourcc) + ", neither YUYV nor MJPG";
+}
+
 std::string V4l2Capture::grab(V4l2Frame& out, int timeout_ms) {
+  last_failure_ = GrabFailure::kDevice;
   if (fd_ < 0) return "the camera is not open";
   pollfd pfd{fd_, POLLIN, 0};
   const int n = poll(&pfd, 1, timeout_ms);
-  if (n == 0) return device_ + ": no frame within " + std::to_string(timeout_ms) + " ms";
-  if (n < 0) return device_ + ": poll: " + std::strerror(errno);
+  if (n == 0) {
+    last_failure_ = GrabFailure::kTimeout;
+    return device_ + ": no frame within " + std::to_string(timeout_ms) + " ms";
+  }
+  if (n < 0) {
+    if (errno == EINTR) last_failure_ = GrabFailure::kTimeout;
+    return device_ + ": poll: " + std::strerror(errno);
+  }
+  if ((pfd.revents & (POLLERR | POLLHUP | POLLNVAL)) != 0 && (pfd.revents & POLLIN) == 0) {
+    return device_ + ": the device reports an error (unplugged?)";
+  }
   v4l2_buffer b{};
   b.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   b.memory = V4L2_MEMORY_MMAP;
   if (xioctl(fd_, VIDIOC_DQBUF, &b) < 0) {
+    if (errno == EAGAIN) {
+      last_failure_ = GrabFailure::kTimeout;
+      return device_ + ": no frame ready";
+    }
     return device_ + ": VIDIOC_DQBUF: " + std::strerror(errno) + " (unplugged?)";
   }
-  std::string err;
   const auto* data = static_cast<const std::uint8_t*>(buffers_[b.index].start);
-  out.width_px = width_px_;
-  out.height_px = height_px_;
   out.sequence = b.sequence;
-  out.bytes_used = b.bytesused;
   out.capture_ns = static_cast<std::uint64_t>(b.timestamp.tv_sec) * 1000000000u +
                    static_cast<std::uint64_t>(b.timestamp.tv_usec) * 1000u;
-  const std::size_t pixels =
-      static_cast<std::size_t>(width_px_) * static_cast<std::size_t>(height_px_);
-  out.grey.resize(pixels);
-  if (fourcc_ == V4L2_PIX_FMT_YUYV) {
-    const std::size_t need =
-        static_cast<std::size_t>(bytes_per_line_) * static_cast<std::size_t>(height_px_);
-    if (b.bytesused < need || (b.flags & V4L2_BUF_FLAG_ERROR) != 0) {
-      err = device_ + ": a short or damaged frame (" + std::to_string(b.bytesused) + " of " +
-            std::to_string(need) + " bytes)";
-    } else {
-      for (int y = 0; y < height_px_; ++y) {
-        const std::uint8_t* row = data + static_cast<std::size_t>(y) * bytes_per_line_;
-        std::uint8_t* o = out.grey.data() + static_cast<std::size_t>(y) * width_px_;
-        for (int x = 0; x < width_px_; ++x) o[x] = row[2 * x];  // Y0 U Y1 V
-      }
-    }
+  std::string err;
+  if ((b.flags & V4L2_BUF_FLAG_ERROR) != 0) {
+    out.bytes_used = b.bytesused;
+    err = device_ + ": the driver marked the frame damaged (V4L2_BUF_FLAG_ERROR)";
   } else {
-    const cv::Mat jpeg(1, static_cast<int>(b.bytesused), CV_8U, const_cast<std::uint8_t*>(data));
-    const cv::Mat g = cv::imdecode(jpeg, cv::IMREAD_GRAYSCALE);
-    if (g.empty() || g.cols != width_px_ || g.rows != height_px_ || !g.isContinuous()) {
-      err = device_ + ": an MJPG frame that does not decode to " + std::to_string(width_px_) + "x" +
-            std::to_string(height_px_);
-    } else {
-      std::memcpy(out.grey.data(), g.data, pixels);
-    }
+    err = to_grey(fourcc_, data, std::min<std::size_t>(b.bytesused, buffers_[b.index].length),
+                  bytes_per_line_, width_px_, height_px_, out);
+    if (!err.empty()) err = device_ + ": " + err;
   }
-  if (xioctl(fd_, VIDIOC_QBUF, &b) < 0 && err.empty()) {
-    err = device_ + ": VIDIOC_QBUF: " + std::strerror(errno);
+  last_failure_ = err.empty() ? GrabFailure::kNone : GrabFailure::kBadFrame;
+  if (xioctl(fd_, VIDIOC_QBUF, &b) < 0) {
+    last_failure_ = GrabFailure::kDevice;
+    if (err.empty()) err = device_ + ": VIDIOC_QBUF: " + std::strerror(errno);
   }
   return err;
 }
