@@ -44,11 +44,12 @@ target_link_libraries(harmoni-fw PRIVATE harmoni_hal harmoni_cli_args)
 # calib3d and aruco (about 25 shared libraries): the `harmoni` CLI links this, and it also runs
 # hunter-emu and ctl on the target.
 if(HARMONI_VISION)
-  # V4L2 capture is here too: MJPG frames are decoded by
+  # V4L2 capture and the robot's camera marker source are here too: MJPG frames are decoded by
   # libjpeg (libjpeg62-turbo-dev, one small library), not imgcodecs, so harmoni-fw can link it.
   find_package(JPEG REQUIRED)
   add_library(harmoni_vision STATIC vision/marker_detector.cpp vision/camera_calibration.cpp
-    vision/scene_render.cpp vision/sim_camera.cpp vision/jpeg_grey.cpp vision/v4l2_capture.cpp)
+    vision/scene_render.cpp vision/sim_camera.cpp vision/jpeg_grey.cpp vision/v4l2_capture.cpp
+    vision/marker_camera.cpp)
   target_include_directories(harmoni_vision SYSTEM PRIVATE ${OpenCV_INCLUDE_DIRS})
   target_link_libraries(harmoni_vision PUBLIC harmoni_hal
     PRIVATE opencv_core opencv_imgproc opencv_calib3d opencv_aruco JPEG::JPEG harmoni_flags)
@@ -102,6 +103,15 @@ endif()
 add_library(harmoni_target STATIC target/target_world.cpp target/robot_run.cpp
   target/lidar_sensors.cpp)
 target_link_libraries(harmoni_target PUBLIC harmoni_hal harmoni_franka PRIVATE harmoni_flags)
+# The eye-in-hand camera's marker source (target/robot_camera.cpp over hal/vision/marker_camera)
+# when vision is built; without it harmoni-fw --robot runs with no camera and says so. (The
+# hardware-in-the-loop build, on the stand-in, takes its marker from the bench instead.)
+add_library(harmoni_robot_camera STATIC target/robot_camera.cpp)
+target_link_libraries(harmoni_robot_camera PUBLIC harmoni_hal PRIVATE harmoni_flags)
+if(TARGET harmoni_vision)
+  target_link_libraries(harmoni_robot_camera PRIVATE harmoni_vision)
+endif()
+target_link_libraries(harmoni_target PRIVATE harmoni_robot_camera)
 if(TARGET harmoni_sim_bench)
   target_link_libraries(harmoni_target PRIVATE harmoni_sim_bench)
   target_compile_definitions(harmoni_target PRIVATE HARMONI_HIL_BENCH=1)

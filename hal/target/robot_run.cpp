@@ -17,6 +17,7 @@
 #include "hal/sim/room.hpp"
 #include "hal/sim/scenario.hpp"
 #include "hal/target/lidar_sensors.hpp"
+#include "hal/target/robot_camera.hpp"
 #include "hal/target/target_world.hpp"
 #if HARMONI_HIL_BENCH
 #include "franka_standin/bench.h"
@@ -191,10 +192,14 @@ int run_robot(const RobotRunOptions& opt, std::FILE* out, std::FILE* err) {
                "harmoni-fw: libfranka stand-in: both arms and the Hand are the MuJoCo bench "
                "(hardware in the loop)\n");
 #else
-  // The lidar on the robot file's serial port (the camera's issue is still open).
+  // The lidar on the robot file's serial port and, in a vision build, the eye-in-hand camera.
+  auto say = [out](const std::string& m) { std::fprintf(out, "harmoni-fw: %s\n", m.c_str()); };
+  std::string camera_err;
+  std::unique_ptr<MarkerFeed> camera = make_robot_camera(robot, say, camera_err);
+  if (!camera_err.empty()) return fail(2, camera_err);
   own_sensors = std::make_unique<LidarSensors>(
-      robot.devices.lidar_serial, app::BasePose{sc.start_x_m, sc.start_y_m, sc.start_yaw_rad},
-      [out](const std::string& m) { std::fprintf(out, "harmoni-fw: %s\n", m.c_str()); });
+      robot.devices.lidar_serial, app::BasePose{sc.start_x_m, sc.start_y_m, sc.start_yaw_rad}, say,
+      std::move(camera));
   parts.sensors = own_sensors.get();
 #endif
   if (std::string e = parts.sensors->open(); !e.empty()) return fail(1, e);

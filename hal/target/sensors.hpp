@@ -30,6 +30,19 @@ class SensorSource {
   virtual std::vector<std::string> status_lines() const { return {describe()}; }
 };
 
+// The robot's marker detections from its eye-in-hand camera (hal/vision/marker_camera.hpp on
+// the robot): a worker thread of its own captures and detects; the executive takes the newest.
+class MarkerFeed {
+ public:
+  virtual ~MarkerFeed() = default;
+  // Before the first frame: opens the camera and starts the worker. "" or what failed.
+  virtual std::string open() = 0;
+  // Executive side, wait-free: true and the detection when one arrived since the last call.
+  virtual bool take(app::MarkerDetection& out) = 0;
+  virtual std::string describe() const = 0;
+  virtual std::vector<std::string> status_lines() const = 0;  // thread-safe
+};
+
 // Where the operator's keys and the visual flag live. On the robot the keys arrive over the host
 // link (`harmoni ctl key o`) and the loop merges them; a station adds its own (the simulated
 // operator of the hardware-in-the-loop run presses them here) and sees every frame's output.

@@ -263,6 +263,69 @@ TEST(LidarSensors, TheRobotsSensorSourceDeliversTheDriversScans) {
   EXPECT_EQ(lines[2].rfind("lidar device: X4 (model 6", 0), 0u) << lines[2];
 }
 
+// A marker feed standing in for the camera: one detection per give().
+class FakeFeed : public MarkerFeed {
+ public:
+  std::string open() override { return open_error; }
+  bool take(app::MarkerDetection& out) override {
+    if (!pending) return false;
+    pending = false;
+    out = next;
+    return true;
+  }
+  std::string describe() const override { return "camera: fake"; }
+  std::vector<std::string> status_lines() const override { return {"camera: fake", "counters"}; }
+  std::string open_error;
+  bool pending = false;
+  app::MarkerDetection next;
+};
+
+TEST(LidarSensors, AMarkerFromTheCameraFeedReachesTheCycleInputOnce) {
+  ydlidar::EmulatorConfig ec;
+  ec.range_m = [](double) { return 2.0; };
+  ydlidar::Emulator emu(ec);
+  ASSERT_EQ(emu.start(), "");
+  auto feed = std::make_unique<FakeFeed>();
+  FakeFeed* f = feed.get();
+  LidarSensors s(emu.path(), app::BasePose{}, nullptr, std::move(feed));
+  ASSERT_EQ(s.open(), "");
+  app::CycleInput in;
+  s.read(1, in);
+  EXPECT_FALSE(in.has_marker);
+  f->next = app::MarkerDetection{7, 0.1, -0.05, 0.6};
+  f->pending = true;
+  in = app::CycleInput{};
+  s.read(2, in);
+  ASSERT_TRUE(in.has_marker);
+  EXPECT_EQ(in.marker.marker_id, 7u);
+  EXPECT_EQ(in.marker.z_m, 0.6);
+  in = app::CycleInput{};
+  s.read(3, in);
+  EXPECT_FALSE(in.has_marker);  // nothing new
+  const std::vector<std::string> lines = s.status_lines();
+  ASSERT_EQ(lines.size(), 5u);
+  EXPECT_EQ(lines[4], "counters");
+}
+
+TEST(LidarSensors, WithoutACameraItSaysSo) {
+  // harmoni-fw --robot passes no camera only when built without vision.
+  LidarSensors s("/dev/ttyUSB-nonexistent", app::BasePose{}, nullptr);
+  EXPECT_NE(s.describe().find("; no camera: built without vision;"), std::string::npos)
+      << s.describe();
+}
+
+TEST(LidarSensors, ACameraThatCannotOpenRefusesTheStart) {
+  ydlidar::EmulatorConfig ec;
+  ec.range_m = [](double) { return 2.0; };
+  ydlidar::Emulator emu(ec);
+  ASSERT_EQ(emu.start(), "");
+  auto feed = std::make_unique<FakeFeed>();
+  feed->open_error = "camera: /dev/video0: No such file or directory (is the camera plugged in?)";
+  LidarSensors s(emu.path(), app::BasePose{}, nullptr, std::move(feed));
+  EXPECT_EQ(s.open(), "camera: /dev/video0: No such file or directory (is the camera plugged in?)");
+  EXPECT_FALSE(s.driver().counters().connected);  // the lidar stopped again
+}
+
 TEST(LidarSensors, AMissingLidarIsAClearErrorAtStart) {
   LidarSensors s("/dev/ttyUSB-nonexistent", app::BasePose{}, nullptr);
   EXPECT_EQ(s.open(), "lidar: cannot open '/dev/ttyUSB-nonexistent': No such file or directory");
