@@ -17,8 +17,8 @@ struct ErrorManager {
 };
 
 struct Decoder {
-  jpeg_decompress_struct cinfo;
-  ErrorManager err;
+  jpeg_decompress_struct cinfo{};
+  ErrorManager err{};
   unsigned got_width = 0, got_height = 0, got_components = 0;
 };
 
