@@ -120,7 +120,12 @@ void Controller::run_control(const CycleInput& in, CycleOutput& out, core::LogRe
 void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutput& out,
                               core::LogRecordWriter& log) {
   modes::ModeInputs mi;
-  mi.marker_fresh = in.has_marker && in.fra.fresh;
+  // A detection with a poor fit or from an old image is not counted (as if none arrived).
+  const bool marker_ok = in.marker.reproj_err_px <= params_.get(ParamId::kModesMarkerMaxReproj) &&
+                         in.marker.age_frames <= static_cast<std::uint32_t>(
+                                                     params_.get_int(ParamId::kModesMarkerMaxAge));
+  if (in.has_marker && in.fra.fresh && !marker_ok) ++markers_rejected_;
+  mi.marker_fresh = in.has_marker && in.fra.fresh && marker_ok;
   marker_visible_ = mi.marker_fresh;
   if (mi.marker_fresh) {
     // Camera frame -> FRA flange -> FRA base (the FRA faces the base's forward direction).
@@ -297,15 +302,19 @@ void Controller::update_navigation(const ArmKin& lra, CycleOutput& out) {
   x_lra_m_ = lra.flange.p_m.x() - lra_home_.p_m.x();
   gamma_lra_rad_ = arm::flange_twist_rad(lra.flange.R, lra_home_.R);  // eq. 8
   // A lost arm state or a lost localisation stops the base (the planner's pose is wrong); so does
-  // no scan for kScanLostFrames, until one arrives.
+  // no scan for nav.scan_lost_frames, until one arrives.
   const bool stale =
       (fault_flags_ & (kFaultLraStateLost | kFaultFraStateLost | kFaultLocLost)) != 0;
-  if (modes_.mode() != Mode::Nav || stale || scan_age_frames_ > kScanLostFrames) {
+  const auto scan_lost_frames =
+      static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanLostFrames));
+  const auto scan_stale_frames =
+      static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanStaleFrames));
+  if (modes_.mode() != Mode::Nav || stale || scan_age_frames_ > scan_lost_frames) {
     nav_cmd_ = modes::NavCommand{};
     return;
   }
   // An old scan may miss what came near since: drive at the near-obstacle gain.
-  const bool near = obstacle_near_ || scan_age_frames_ > kScanStaleFrames;
+  const bool near = obstacle_near_ || scan_age_frames_ > scan_stale_frames;
   nav_cmd_ = nav_map_.update(x_lra_m_, gamma_lra_rad_, near, nav_map_cfg_);  // eq. 7, 8
 }
 

@@ -106,13 +106,18 @@ void Controller::step(const CycleInput& in, CycleOutput& out) {
   track_arm_freshness(in, out);
   // The scan's age: a lidar that stalls or goes away makes navigation slow, then stop
   // (update_navigation); the fault bit says so in telemetry and `harmoni ctl status`.
+  // Thresholds: nav.scan_stale_frames < nav.scan_lost_frames (a pair rule in params.hpp).
+  const auto scan_stale_frames =
+      static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanStaleFrames));
+  const auto scan_lost_frames =
+      static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanLostFrames));
   if (in.has_scan) {
     scan_age_frames_ = 0;
-  } else if (scan_age_frames_ < kScanLostFrames + 1) {
+  } else if (scan_age_frames_ < scan_lost_frames + 1) {
     ++scan_age_frames_;
   }
-  fault_flags_ = scan_age_frames_ > kScanStaleFrames ? (fault_flags_ | kFaultScanStale)
-                                                     : (fault_flags_ & ~kFaultScanStale);
+  fault_flags_ = scan_age_frames_ > scan_stale_frames ? (fault_flags_ | kFaultScanStale)
+                                                      : (fault_flags_ & ~kFaultScanStale);
   if (in.has_base_pose) {
     pose_ = in.base_pose;
     // With the filter on, a fix is the initial pose (the lab's, or a re-localisation).
@@ -165,6 +170,7 @@ void Controller::fill_telemetry(CycleOutput& out) const {
   t.M_fmr_z_Nm = cue_.M_z_Nm;
   t.obstacle_near = obstacle_near_;
   t.marker_visible = marker_visible_;
+  t.markers_rejected = markers_rejected_;
   t.fault_flags = fault_flags_;
   t.log_records_dropped = log_dropped_;
   t.param_changes = params_.change_count();

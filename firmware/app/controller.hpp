@@ -133,6 +133,7 @@ class Controller {
   BasePose ref_{};
   bool ref_valid_ = false;
   bool marker_visible_ = false;
+  std::uint32_t markers_rejected_ = 0;  // detections refused (reprojection error or age)
   bool obstacle_near_ = false;
   double x_lra_m_ = 0.0;
   double gamma_lra_rad_ = 0.0;

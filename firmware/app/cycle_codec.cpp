@@ -54,6 +54,8 @@ void encode_input(const CycleInput& in, core::ByteWriter& w) {
     w.f64(in.marker.x_m);
     w.f64(in.marker.y_m);
     w.f64(in.marker.z_m);
+    w.f64(in.marker.reproj_err_px);
+    w.u32(in.marker.age_frames);
   }
   w.u8(in.has_base_pose ? 1 : 0);
   if (in.has_base_pose) {
@@ -96,6 +98,8 @@ bool decode_input(core::ByteReader& r, CycleInput& in) {
     in.marker.x_m = r.f64();
     in.marker.y_m = r.f64();
     in.marker.z_m = r.f64();
+    in.marker.reproj_err_px = r.f64();
+    in.marker.age_frames = r.u32();
   }
   in.has_base_pose = r.u8() != 0;
   if (in.has_base_pose) {
@@ -154,6 +158,7 @@ void encode_output(const CycleOutput& out, core::ByteWriter& w) {
   w.u32(out.telemetry.fault_flags);
   w.u32(out.telemetry.log_records_dropped);
   w.u32(out.telemetry.param_changes);
+  w.u32(out.telemetry.markers_rejected);
 }
 
 std::uint64_t hash_output(const CycleOutput& out, std::uint64_t h) {

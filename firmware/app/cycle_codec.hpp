@@ -10,7 +10,9 @@
 
 namespace harmoni::app {
 
-inline constexpr std::uint16_t kCycleCodecVersion = 3;  // 3: traces carry the init section
+// 3: traces carry the init section; 4: a marker detection carries reproj_err_px and age_frames,
+// telemetry markers_rejected. The trace reader refuses any other version.
+inline constexpr std::uint16_t kCycleCodecVersion = 4;
 // Upper bounds of one encoded record, for callers' buffers.
 inline constexpr std::size_t kMaxEncodedInput = 4096;
 inline constexpr std::size_t kMaxEncodedOutput = 2048;

@@ -36,6 +36,11 @@ struct LidarScan {
 struct MarkerDetection {
   std::uint32_t marker_id = 0;
   double x_m = 0.0, y_m = 0.0, z_m = 0.0;  // marker position in the FRA camera frame
+  // RMS reprojection error of the detection's four corners (px); 0 from the geometric model.
+  double reproj_err_px = 0.0;
+  // Frames between the image's capture and the frame the core receives the detection: the HAL
+  // computes it from the capture time against its own frame clock (the core stays clock-free).
+  std::uint32_t age_frames = 0;
 };
 
 // Base pose in the map frame (rear-axle midpoint; x forward at yaw 0, yaw counter-clockwise).
@@ -122,7 +127,9 @@ struct Telemetry {
   double F_fmr_x_N = 0.0;      // eq. 9
   double M_fmr_z_Nm = 0.0;
   bool obstacle_near = false;
-  bool marker_visible = false;
+  bool marker_visible = false;  // an accepted detection arrived this frame
+  // Detections refused so far for modes.marker_max_reproj_px or modes.marker_max_age_frames.
+  std::uint32_t markers_rejected = 0;
   std::uint32_t fault_flags = 0;
   std::uint32_t log_records_dropped = 0;
   std::uint32_t param_changes = 0;
@@ -134,15 +141,10 @@ enum FaultFlag : std::uint32_t {
   kFaultLraTorqueNonFinite = 1u << 2,
   kFaultFraTorqueNonFinite = 1u << 3,
   kFaultBaseStopped = 1u << 4,  // the base supervisor latched a stop (see its stop reasons)
-  kFaultScanStale = 1u << 5,    // no lidar scan for kScanStaleFrames: slow, then stop
+  kFaultScanStale = 1u << 5,    // no scan for nav.scan_stale_frames: slow, then stop
   kFaultLocLost = 1u << 6,      // localisation lost (loc.lost_updates bad updates): base stopped
 };
 
-// A scan older than this drives the base as near an obstacle (K_v near, DESIGN §1); older than
-// kScanLostFrames, navigation commands nothing (the base stops) until a scan arrives. The X4
-// sends about 7 revolutions a second; the driver hands none over once it is stale for 500 ms.
-inline constexpr std::uint32_t kScanStaleFrames = 500;
-inline constexpr std::uint32_t kScanLostFrames = 1500;
 // The name of one fault bit ("LRA state lost"); nullptr for a bit no FaultFlag defines.
 const char* fault_flag_name(std::uint32_t bit);
 // Every set bit by name, comma-separated ("bit N" for unnamed ones), "none" for 0. Truncates to

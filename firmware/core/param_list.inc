@@ -225,6 +225,15 @@ HARMONI_PARAM(kModesDetectionGap, 453, "modes.detection_gap", Int, 300, 1, 5000,
               "Frames without any marker detection after which the detection count restarts")
 HARMONI_PARAM(kNavMapVGammaMax, 454, "teleop.v_gamma_max", Float, 0.5, 0.0, 1.5, "rad/s", true,
               "Cap of the base turn rate the leader commands (eq. 8)")
+HARMONI_PARAM(kModesMarkerMaxReproj, 455, "modes.marker_max_reproj_px", Float, 2.0, 0.0, 50.0, "px", true,
+              "A marker detection whose corners' RMS reprojection error exceeds this is rejected (not counted)")
+HARMONI_PARAM(kModesMarkerMaxAge, 456, "modes.marker_max_age_frames", Int, 200, 0, 5000, "frames", true,
+              "A marker detection whose image was captured more than this many frames ago is rejected")
+// --- nav: scan staleness (ids 234-235; were kScanStaleFrames / kScanLostFrames in cycle_io.hpp) ---
+HARMONI_PARAM(kNavScanStaleFrames, 234, "nav.scan_stale_frames", Int, 500, 10, 10000, "frames", true,
+              "No lidar scan for more than this many frames: the base drives as near an obstacle (K_v near)")
+HARMONI_PARAM(kNavScanLostFrames, 235, "nav.scan_lost_frames", Int, 1500, 20, 20000, "frames", true,
+              "No lidar scan for more than this many frames: navigation commands nothing (the base stops)")
 // --- loc: the particle filter in the known map (firmware/loc; amcl's names in brackets) ---
 HARMONI_PARAM(kLocEnabled, 500, "loc.enabled", Bool, 1, 0, 1, "", false,
               "Localise with the particle filter; 0: take the HAL's pose fixes and dead-reckon between them")

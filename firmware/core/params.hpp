@@ -106,6 +106,8 @@ inline constexpr ParamPairRule kParamPairRules[] = {
      "the rear axle lies inside the footprint"},
     {ParamId::kBaseMaxCentralSteer, ParamId::kBaseMaxInnerSteer, false,
      "the inner wheel turns further than the central (bicycle) angle"},
+    {ParamId::kNavScanStaleFrames, ParamId::kNavScanLostFrames, true,
+     "a scan goes stale (slow) before it is lost (stop)"},
 };
 // The rule `id` is in, or nullptr.
 const ParamPairRule* find_pair_rule(std::uint16_t id);

@@ -92,7 +92,8 @@ std::string parse_trace(const std::vector<std::uint8_t>& bytes, Trace& out) {
   if (!r.ok() || std::memcmp(magic, kTraceMagic, 8) != 0) return "not a HARMONI input trace";
   if (version != app::kCycleCodecVersion) {
     return "trace codec version " + std::to_string(version) + ", this build reads version " +
-           std::to_string(app::kCycleCodecVersion);
+           std::to_string(app::kCycleCodecVersion) +
+           " only: record it again with this build (harmoni sim --trace, harmoni trace synth)";
   }
   out.init = TraceInit{};
   const std::uint8_t flags = r.u8();

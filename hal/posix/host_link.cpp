@@ -155,6 +155,7 @@ void HostLinkServer::frame_output(const app::CycleInput& in, const app::CycleOut
   s.mode = out.telemetry.mode;
   s.notifications = m.notifications;
   s.param_changes = out.telemetry.param_changes;
+  s.markers_rejected = out.telemetry.markers_rejected;
   s.log_records_dropped = out.telemetry.log_records_dropped;
   s.log_dropped_frames = loop.log_dropped_frames;
   s.late_wakeups = loop.late_wakeups;

@@ -49,6 +49,7 @@ struct LinkSnapshot {
   std::uint8_t mode = 0;
   std::uint64_t notifications = 0;
   std::uint32_t param_changes = 0;
+  std::uint32_t markers_rejected = 0;
   std::uint32_t log_records_dropped = 0;
   std::uint64_t log_dropped_frames = 0;
   std::uint64_t late_wakeups = 0;

@@ -173,6 +173,7 @@ void HostLinkServer::Impl::on_status(const link::FrameView& f, const sockaddr_in
   text("faults", app::format_fault_flags(s.fault_flags, faults, sizeof faults));
   u64("notifications", s.notifications);
   u64("param_changes", s.param_changes);
+  u64("markers_rejected", s.markers_rejected);
   u64("log.records_dropped", s.log_records_dropped);
   u64("log.dropped_frames", s.log_dropped_frames);
   u64("loop.late_wakeups", s.late_wakeups);

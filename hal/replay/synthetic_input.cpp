@@ -54,6 +54,9 @@ void SyntheticInput::next(app::CycleInput& in) {
     in.marker.x_m = 0.02 * (rand_unit() - 0.5);
     in.marker.y_m = 0.02 * (rand_unit() - 0.5);
     in.marker.z_m = 0.4 + 0.1 * rand_unit();
+    // Now and then a poor fit or an old image, which the core rejects.
+    in.marker.reproj_err_px = (frame_ / 33) % 7 == 0 ? 3.0 : 0.4;
+    in.marker.age_frames = (frame_ / 33) % 11 == 0 ? 250u : 3u;
   }
   if (frame_ % 1700 == 850) in.keys = app::kKeyGrasp;
   if (frame_ % 2900 == 1450) in.keys = app::kKeyDrop;

@@ -106,6 +106,9 @@ bool simulate_marker(const Scenario& sc, const CameraModel& m, const double cam_
   out.x_m = c[0] + noise(rng);
   out.y_m = c[1] + noise(rng);
   out.z_m = c[2] + noise(rng);
+  // The geometric model has no image: no corners to fit, and the detection is of this frame.
+  out.reproj_err_px = 0.0;
+  out.age_frames = 0;
   return true;
 }
 

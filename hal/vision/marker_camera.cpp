@@ -85,6 +85,7 @@ void MarkerCamera::on_frame(const V4l2Frame& f) {
       out.marker.x_m = obj_m[0];
       out.marker.y_m = obj_m[1];
       out.marker.z_m = obj_m[2];
+      out.marker.reproj_err_px = p.reprojection_px;
       box_.write(out);
       break;
     }
@@ -176,6 +177,12 @@ bool MarkerCamera::take(app::MarkerDetection& out) {
   if (!box_.read(p) || p.seq == taken_seq_) return false;
   taken_seq_ = p.seq;
   out = p.marker;
+  // The age against the executive's clock (CLOCK_MONOTONIC, as the capture stamp) in frames.
+  const std::uint64_t now = now_ns();
+  const std::uint64_t age_ns = now > p.capture_ns ? now - p.capture_ns : 0;
+  const std::uint64_t period_ns = cfg_.frame_period_ns > 0 ? cfg_.frame_period_ns : 1;
+  const std::uint64_t age_frames = age_ns / period_ns;
+  out.age_frames = age_frames > 0xffffffffu ? 0xffffffffu : static_cast<std::uint32_t>(age_frames);
   return true;
 }
 

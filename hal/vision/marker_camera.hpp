@@ -69,6 +69,7 @@ struct MarkerCameraConfig {
   int grab_timeout_ms = 100;    // one wait for a frame
   std::uint64_t stall_ns = 1000000000u;         // no frame this long: the device is failing
   std::uint64_t reopen_ns = 1000000000u;        // retry opening this often
+  std::uint64_t frame_period_ns = 1000000u;     // the core's frame (1 kHz): age_frames' unit
   std::function<void(const std::string&)> say;  // from the worker thread; may be empty
 };
 

@@ -291,9 +291,13 @@ TEST(Controller, StaleArmStateStopsTheBaseAndRaisesAFault) {
 
 TEST(Controller, AStaleScanSlowsTheBaseToTheNearObstacleGainThenStopsIt) {
   // A lidar that stalls or goes away hands over no scans (hal/ydlidar): the core's scan age
-  // grows. Past kScanStaleFrames the base drives at K_v near (DESIGN §1), past kScanLostFrames
-  // it gets no command, and a new scan restores both.
+  // grows. Past nav.scan_stale_frames the base drives at K_v near (DESIGN §1), past
+  // nav.scan_lost_frames it gets no command, and a new scan restores both.
   Rig r;
+  const int stale = r.ctl->params().get_int(core::ParamId::kNavScanStaleFrames);
+  const int lost = r.ctl->params().get_int(core::ParamId::kNavScanLostFrames);
+  ASSERT_EQ(stale, 500);  // the defaults
+  ASSERT_EQ(lost, 1500);
   r.in.lra.q_rad[1] += 0.25;  // leader pushed forward
   r.in.has_scan = true;       // an empty room: no return on any beam
   r.step();
@@ -303,14 +307,14 @@ TEST(Controller, AStaleScanSlowsTheBaseToTheNearObstacleGainThenStopsIt) {
   ASSERT_NEAR(r.out.telemetry.v_x_cmd_mps, v_free, 1e-9);
   ASSERT_EQ(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
   r.in.has_scan = false;
-  r.step(static_cast<int>(kScanStaleFrames));  // age kScanStaleFrames: not stale yet
+  r.step(stale);  // age nav.scan_stale_frames: not stale yet
   EXPECT_NEAR(r.out.telemetry.v_x_cmd_mps, v_free, 1e-9);
   EXPECT_EQ(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
   r.step();
   EXPECT_NEAR(r.out.telemetry.v_x_cmd_mps, v_near, 1e-9);
   EXPECT_NE(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
   EXPECT_FALSE(r.out.telemetry.obstacle_near);  // slowed for the age, not for an obstacle
-  r.step(static_cast<int>(kScanLostFrames - kScanStaleFrames - 1));  // age kScanLostFrames
+  r.step(lost - stale - 1);                     // age nav.scan_lost_frames
   EXPECT_NEAR(r.out.telemetry.v_x_cmd_mps, v_near, 1e-9);
   r.step();
   EXPECT_EQ(r.out.telemetry.v_x_cmd_mps, 0.0);
@@ -436,5 +440,101 @@ TEST(Controller, LogsACycleRecordEveryDividerFrames) {
   EXPECT_EQ(cycles, 10);
 }
 
+void commit(Rig& r, std::uint32_t id, core::ParamId p, core::ParamType t, double v) {
+  r.in.params.commit_id = id;
+  r.in.params.items.clear();
+  r.in.params.items.push_back({static_cast<std::uint16_t>(p), {t, v}});
+}
+void no_commit(Rig& r) {
+  r.in.params.commit_id = 0;
+  r.in.params.items.clear();
+}
+
+TEST(Controller, ChangedScanThresholdsMoveWhenTheScanStaleFaultRises) {
+  Rig r;
+  r.in.has_scan = true;
+  commit(r, 1, core::ParamId::kNavScanStaleFrames, core::ParamType::Int, 100);
+  r.step();
+  ASSERT_TRUE(r.out.param_ack.result.ok());
+  no_commit(r);
+  r.in.has_scan = false;
+  r.step(100);  // age 100: not stale yet
+  EXPECT_EQ(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
+  r.step();  // age 101: stale, 400 frames before the default would say so
+  EXPECT_NE(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
+  // Raised past the age the scan has: no longer stale.
+  commit(r, 2, core::ParamId::kNavScanStaleFrames, core::ParamType::Int, 1000);
+  r.step();
+  ASSERT_TRUE(r.out.param_ack.result.ok());
+  EXPECT_EQ(r.out.telemetry.fault_flags & kFaultScanStale, 0u);
+}
+
+TEST(Controller, AScanStaleThresholdAtOrPastTheLostOneIsRefused) {
+  Rig r;
+  commit(r, 1, core::ParamId::kNavScanStaleFrames, core::ParamType::Int, 1500);  // = lost
+  r.step();
+  EXPECT_EQ(r.out.param_ack.result.status, core::ParamStatus::kInconsistent);
+  EXPECT_TRUE(r.notified(Notification::kParamsRejected));
+  EXPECT_EQ(r.ctl->params().get_int(core::ParamId::kNavScanStaleFrames), 500);
+  commit(r, 2, core::ParamId::kNavScanLostFrames, core::ParamType::Int, 400);  // below stale
+  r.step();
+  EXPECT_EQ(r.out.param_ack.result.status, core::ParamStatus::kInconsistent);
+  EXPECT_EQ(r.ctl->params().get_int(core::ParamId::kNavScanLostFrames), 1500);
+}
+
+// A detection with a poor corner fit or from an old image is not counted: it neither advances
+// the count towards ALIGN nor shows as visible, and telemetry counts it as rejected.
+TEST(Controller, AMarkerWithAPoorFitIsRejectedNotCounted) {
+  Rig r;
+  r.see_marker(7, 0.3);
+  r.in.marker.reproj_err_px = 2.5;  // above modes.marker_max_reproj_px = 2.0
+  r.step(500);
+  EXPECT_EQ(r.ctl->mode(), Mode::Nav);
+  EXPECT_FALSE(r.out.telemetry.marker_visible);
+  EXPECT_EQ(r.out.telemetry.markers_rejected, 500u);
+  // A looser limit lets the same detections count.
+  commit(r, 1, core::ParamId::kModesMarkerMaxReproj, core::ParamType::Float, 3.0);
+  r.step();
+  ASSERT_TRUE(r.out.param_ack.result.ok());
+  no_commit(r);
+  r.step(4);
+  EXPECT_EQ(r.ctl->mode(), Mode::Align);
+  EXPECT_EQ(r.out.telemetry.markers_rejected, 500u);
+}
+
+TEST(Controller, AMarkerFromAnOldImageIsRejectedNotCounted) {
+  Rig r;
+  r.see_marker(7, 0.3);
+  r.in.marker.age_frames = 201;  // above modes.marker_max_age_frames = 200
+  r.step(500);
+  EXPECT_EQ(r.ctl->mode(), Mode::Nav);
+  EXPECT_FALSE(r.out.telemetry.marker_visible);
+  EXPECT_EQ(r.out.telemetry.markers_rejected, 500u);
+  r.in.marker.age_frames = 5;
+  r.step(5);
+  EXPECT_EQ(r.ctl->mode(), Mode::Align);
+}
+
+TEST(Controller, AMarkerAtTheLimitsCounts) {
+  Rig r;
+  r.see_marker(7, 0.3);
+  r.in.marker.reproj_err_px = 2.0;  // the limits themselves are accepted
+  r.in.marker.age_frames = 200;
+  r.step(4);
+  EXPECT_TRUE(r.out.telemetry.marker_visible);
+  EXPECT_EQ(r.ctl->mode(), Mode::Nav);
+  r.step();  // the fifth detection (modes.detections_needed)
+  EXPECT_EQ(r.ctl->mode(), Mode::Align);
+  EXPECT_EQ(r.out.telemetry.markers_rejected, 0u);
+}
+
+TEST(Controller, AMarkerWithANonFiniteReprojectionErrorIsRejected) {
+  Rig r;
+  r.see_marker(7, 0.3);
+  r.in.marker.reproj_err_px = std::numeric_limits<double>::quiet_NaN();
+  r.step(10);
+  EXPECT_EQ(r.ctl->mode(), Mode::Nav);
+  EXPECT_EQ(r.out.telemetry.markers_rejected, 10u);
+}
 }  // namespace
 }  // namespace harmoni::app

@@ -33,6 +33,8 @@ TEST(CycleCodec, InputRoundTripsThroughATrace) {
       in.can_rx.push_back(f);
       in.has_marker = true;
       in.marker.marker_id = 7;
+      in.marker.reproj_err_px = 0.75;
+      in.marker.age_frames = 33;
       in.keys = kKeyGrasp;
     }
     sent.push_back(in);
@@ -44,6 +46,26 @@ TEST(CycleCodec, InputRoundTripsThroughATrace) {
   for (std::size_t i = 0; i < sent.size(); ++i) ASSERT_TRUE(same_bytes(sent[i], back.frames[i]));
   EXPECT_EQ(back.frames[10].can_rx[0].id, 0x221u);
   EXPECT_EQ(back.frames[10].marker.marker_id, 7u);
+  EXPECT_EQ(back.frames[10].marker.reproj_err_px, 0.75);
+  EXPECT_EQ(back.frames[10].marker.age_frames, 33u);
+}
+
+// Version 3 records had no reprojection error or age in a marker detection: such a trace is
+// refused with a sentence, never read with shifted fields.
+TEST(CycleCodec, ATraceOfTheOldCodecVersionIsRefused) {
+  hal::SyntheticInput gen(5);
+  hal::TraceWriter w;
+  CycleInput in;
+  gen.next(in);
+  w.append(in);
+  auto bytes = hal::serialize_trace(w);
+  ASSERT_EQ(kCycleCodecVersion, 4);
+  bytes[8] = 3;  // the u16 codec version after the 8-byte magic, little-endian
+  bytes[9] = 0;
+  hal::Trace t;
+  EXPECT_EQ(hal::parse_trace(bytes, t),
+            "trace codec version 3, this build reads version 4 only: record it again with this "
+            "build (harmoni sim --trace, harmoni trace synth)");
 }
 
 TEST(CycleCodec, DamagedTraceNamesTheFrame) {

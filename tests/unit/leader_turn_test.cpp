@@ -28,7 +28,7 @@ struct BaseLoop {
   void step(int frames) {
     for (int i = 0; i < frames; ++i) {
       // An empty room's scan at the X4's ~7 Hz: without scans the core stops the base
-      // (kScanLostFrames).
+      // (nav.scan_lost_frames).
       in.has_scan = frame++ % 143 == 0;
       in.can_rx.clear();
       for (const core::CanFrame& f : from_base) (void)in.can_rx.try_push_back(f);

@@ -58,10 +58,11 @@ struct Said {
 // What the test's camera does on each grab; the test changes it while the worker runs.
 struct Script {
   std::mutex mu;
-  bool present = true;      // open() succeeds
-  bool failing = false;     // grab() is a device error
-  bool bad_frames = false;  // grab() is a frame that does not decode
-  bool mjpg = false;        // frames are delivered as MJPG and decoded like the camera's
+  bool present = true;              // open() succeeds
+  bool failing = false;             // grab() is a device error
+  bool bad_frames = false;          // grab() is a frame that does not decode
+  bool mjpg = false;                // frames are delivered as MJPG and decoded like the camera's
+  std::uint64_t stamp_back_ns = 0;  // frames are stamped this long before they are grabbed
   int opens = 0;
 };
 
@@ -97,7 +98,7 @@ class RenderedSource : public FrameSource {
       out.width_px = w_;
       out.height_px = h_;
     }
-    out.capture_ns = MarkerCamera::now_ns();
+    out.capture_ns = MarkerCamera::now_ns() - s_.stamp_back_ns;
     failure = e.empty() ? GrabFailure::kNone : GrabFailure::kBadFrame;
     return e.empty() ? e : "/dev/video-test: " + e;
   }
@@ -165,6 +166,19 @@ TEST(MarkerCamera, RenderedFramesBecomeTheCoresMarkerInTheCameraFrame) {
   EXPECT_GT(c.detections, 0u);
   EXPECT_EQ(c.decode_errors, 0u);
   EXPECT_EQ(c.device_errors, 0u);
+}
+
+// The detection carries the detector's reprojection error and its age in the core's frames
+// (1 ms), from the capture stamp to the take: at least the 250 ms the frames are stamped back.
+TEST(MarkerCamera, DetectionsCarryTheReprojectionErrorAndTheirAgeInFrames) {
+  Rig r;
+  r.script.stamp_back_ns = 250000000u;
+  ASSERT_EQ(r.camera->open(), "");
+  app::MarkerDetection m;
+  ASSERT_TRUE(r.marker(m));
+  EXPECT_GT(m.reproj_err_px, 0.0);  // a real fit of four detected corners is never exact
+  EXPECT_LE(m.reproj_err_px, DetectorLimits{}.max_reprojection_px);
+  EXPECT_GE(m.age_frames, 250u);
 }
 
 TEST(MarkerCamera, MjpgFramesDecodedWithLibjpegGiveTheSamePose) {

@@ -214,6 +214,11 @@ void SimWorld::read_camera(std::uint64_t f, const double cam_p[3], const double 
     ci.marker.x_m = obj[0];
     ci.marker.y_m = obj[1];
     ci.marker.z_m = obj[2];
+    ci.marker.reproj_err_px = m.reprojection_px;
+    // Captures are stamped f * 1 ms (below): the age is this frame less the capture's frame.
+    const std::uint64_t now_ns = f * 1000000u;
+    ci.marker.age_frames =
+        static_cast<std::uint32_t>(now_ns > m.capture_ns ? (now_ns - m.capture_ns) / 1000000u : 0);
   }
   vision::WorldPose cam, obj;
   const sim::FramePose o = plant_->object_pose();
