@@ -121,9 +121,8 @@ void Controller::update_modes(const CycleInput& in, const ArmKin& fra, CycleOutp
                               core::LogRecordWriter& log) {
   modes::ModeInputs mi;
   // A detection with a poor fit or from an old image is not counted (as if none arrived).
-  const bool marker_ok = in.marker.reproj_err_px <= params_.get(ParamId::kModesMarkerMaxReproj) &&
-                         in.marker.age_frames <= static_cast<std::uint32_t>(
-                                                     params_.get_int(ParamId::kModesMarkerMaxAge));
+  const bool marker_ok = in.marker.reproj_err_px <= marker_max_reproj_px_ &&
+                         in.marker.age_frames <= marker_max_age_frames_;
   if (in.has_marker && in.fra.fresh && !marker_ok) ++markers_rejected_;
   mi.marker_fresh = in.has_marker && in.fra.fresh && marker_ok;
   marker_visible_ = mi.marker_fresh;
@@ -305,16 +304,12 @@ void Controller::update_navigation(const ArmKin& lra, CycleOutput& out) {
   // no scan for nav.scan_lost_frames, until one arrives.
   const bool stale =
       (fault_flags_ & (kFaultLraStateLost | kFaultFraStateLost | kFaultLocLost)) != 0;
-  const auto scan_lost_frames =
-      static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanLostFrames));
-  const auto scan_stale_frames =
-      static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanStaleFrames));
-  if (modes_.mode() != Mode::Nav || stale || scan_age_frames_ > scan_lost_frames) {
+  if (modes_.mode() != Mode::Nav || stale || scan_age_frames_ > scan_lost_frames_) {
     nav_cmd_ = modes::NavCommand{};
     return;
   }
   // An old scan may miss what came near since: drive at the near-obstacle gain.
-  const bool near = obstacle_near_ || scan_age_frames_ > scan_stale_frames;
+  const bool near = obstacle_near_ || scan_age_frames_ > scan_stale_frames_;
   nav_cmd_ = nav_map_.update(x_lra_m_, gamma_lra_rad_, near, nav_map_cfg_);  // eq. 7, 8
 }
 

@@ -106,18 +106,13 @@ void Controller::step(const CycleInput& in, CycleOutput& out) {
   track_arm_freshness(in, out);
   // The scan's age: a lidar that stalls or goes away makes navigation slow, then stop
   // (update_navigation); the fault bit says so in telemetry and `harmoni ctl status`.
-  // Thresholds: nav.scan_stale_frames < nav.scan_lost_frames (a pair rule in params.hpp).
-  const auto scan_stale_frames =
-      static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanStaleFrames));
-  const auto scan_lost_frames =
-      static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanLostFrames));
   if (in.has_scan) {
     scan_age_frames_ = 0;
-  } else if (scan_age_frames_ < scan_lost_frames + 1) {
+  } else if (scan_age_frames_ < scan_lost_frames_ + 1) {
     ++scan_age_frames_;
   }
-  fault_flags_ = scan_age_frames_ > scan_stale_frames ? (fault_flags_ | kFaultScanStale)
-                                                      : (fault_flags_ & ~kFaultScanStale);
+  fault_flags_ = scan_age_frames_ > scan_stale_frames_ ? (fault_flags_ | kFaultScanStale)
+                                                       : (fault_flags_ & ~kFaultScanStale);
   if (in.has_base_pose) {
     pose_ = in.base_pose;
     // With the filter on, a fix is the initial pose (the lab's, or a re-localisation).
@@ -197,6 +192,10 @@ void Controller::refresh_configs() {
   nav_map_cfg_ = modes::nav_mapping_config_from_params(params_);
   cue_cfg_ = modes::haptic_cue_config_from_params(params_);
   ns_damping_ = arm::nullspace_damping_from_params(params_);
+  scan_stale_frames_ = static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanStaleFrames));
+  scan_lost_frames_ = static_cast<std::uint32_t>(params_.get_int(ParamId::kNavScanLostFrames));
+  marker_max_reproj_px_ = params_.get(ParamId::kModesMarkerMaxReproj);
+  marker_max_age_frames_ = static_cast<std::uint32_t>(params_.get_int(ParamId::kModesMarkerMaxAge));
   // A refused filter configuration keeps the previous one (the table's ranges make it rare).
   if (loc_.has_map()) (void)loc_.configure(loc::loc_config_from_params(params_));
   drop_cfg_ = drop_config();

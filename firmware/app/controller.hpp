@@ -128,6 +128,13 @@ class Controller {
   modes::NavMappingConfig nav_map_cfg_;
   modes::HapticCueConfig cue_cfg_;
   arm::NullspaceDamping ns_damping_;
+  // Sensor limits: nav.scan_stale_frames < nav.scan_lost_frames (a pair rule in params.hpp);
+  // a marker detection above modes.marker_max_reproj_px or older than modes.marker_max_age_frames
+  // is not counted.
+  std::uint32_t scan_stale_frames_ = 0;
+  std::uint32_t scan_lost_frames_ = 0;
+  double marker_max_reproj_px_ = 0.0;
+  std::uint32_t marker_max_age_frames_ = 0;
   std::uint32_t config_changes_ = ~0u;  // param change count the configs were built at
   BasePose pose_{};
   BasePose ref_{};
