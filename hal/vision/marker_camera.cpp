@@ -76,16 +76,10 @@ void MarkerCamera::on_frame(const V4l2Frame& f) {
   switch (p.status) {
     case DetectStatus::kDetected: {
       ++detections_;
-      double obj_m[3];
-      SimCamera::object_in_camera(p, cfg_.object_half_m, obj_m);
       Published out;
       out.seq = ++published_seq_;
       out.capture_ns = t;
-      out.marker.marker_id = static_cast<std::uint32_t>(p.id);
-      out.marker.x_m = obj_m[0];
-      out.marker.y_m = obj_m[1];
-      out.marker.z_m = obj_m[2];
-      out.marker.reproj_err_px = p.reprojection_px;
+      out.marker = SimCamera::core_detection(p, cfg_.object_half_m);
       box_.write(out);
       break;
     }

@@ -100,6 +100,18 @@ void SimCamera::object_in_camera(const MarkerPose& m, double half_size_m, double
   for (int r = 0; r < 3; ++r) out[r] = m.t_m[r] - d * m.R[3 * r + 2];
 }
 
+app::MarkerDetection SimCamera::core_detection(const MarkerPose& m, double half_size_m) {
+  double obj_m[3];
+  object_in_camera(m, half_size_m, obj_m);
+  app::MarkerDetection d;
+  d.marker_id = static_cast<std::uint32_t>(m.id);
+  d.x_m = obj_m[0];
+  d.y_m = obj_m[1];
+  d.z_m = obj_m[2];
+  d.reproj_err_px = m.reprojection_px;
+  return d;
+}
+
 MarkerPose SimCamera::process(std::uint64_t capture_ns, const WorldPose& camera,
                               const WorldPose& object) {
   const WorldPose mk = marker_pose(object);

@@ -13,6 +13,7 @@
 #include <thread>
 #include <vector>
 
+#include "firmware/app/cycle_io.hpp"
 #include "hal/sim/scenario.hpp"
 #include "hal/vision/marker_detector.hpp"
 #include "hal/vision/scene_render.hpp"
@@ -65,6 +66,10 @@ class SimCamera {
   // The object's centre from a detected marker pose in the camera frame: the sticker's face
   // lies half the cube's side from it, along the marker's -z.
   static void object_in_camera(const MarkerPose& m, double half_size_m, double out_m[3]);
+  // What the core is given for a detection (the rendered camera's and the robot's camera
+  // feed's): the id, the object's centre in the camera frame, the reprojection error. The age
+  // is the caller's (each has its own clock).
+  static app::MarkerDetection core_detection(const MarkerPose& m, double half_size_m);
 
   const SimCameraStats& stats() const { return stats_; }
 

@@ -207,14 +207,8 @@ void SimWorld::read_camera(std::uint64_t f, const double cam_p[3], const double 
     m = camera_images_->collect();
   }
   if (m.status == vision::DetectStatus::kDetected) {
-    double obj[3];
-    vision::SimCamera::object_in_camera(m, kObjectHalf_m, obj);
     ci.has_marker = true;
-    ci.marker.marker_id = static_cast<std::uint32_t>(m.id);
-    ci.marker.x_m = obj[0];
-    ci.marker.y_m = obj[1];
-    ci.marker.z_m = obj[2];
-    ci.marker.reproj_err_px = m.reprojection_px;
+    ci.marker = vision::SimCamera::core_detection(m, kObjectHalf_m);
     // Captures are stamped f * 1 ms (below): the age is this frame less the capture's frame.
     const std::uint64_t now_ns = f * 1000000u;
     ci.marker.age_frames =
